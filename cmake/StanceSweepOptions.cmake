@@ -1,0 +1,15 @@
+# Compiler settings shared by every StanceSweep target.
+option(STANCESWEEP_WERROR "Treat warnings as errors" OFF)
+set(STANCESWEEP_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+
+add_library(stancesweep_flags INTERFACE)
+target_compile_options(stancesweep_flags INTERFACE -Wall -Wextra)
+if(STANCESWEEP_WERROR)
+  target_compile_options(stancesweep_flags INTERFACE -Werror)
+endif()
+if(STANCESWEEP_SANITIZE)
+  target_compile_options(stancesweep_flags INTERFACE -fsanitize=${STANCESWEEP_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(stancesweep_flags INTERFACE -fsanitize=${STANCESWEEP_SANITIZE})
+endif()
+# Headers include from the project root: #include "core/model/model.h".
+target_include_directories(stancesweep_flags INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)

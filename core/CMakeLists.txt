@@ -1,0 +1,4 @@
+# The science: model import and assembly, muscles, rig, stiffness, optimisation,
+# simulation and metrics. Nothing here knows about files of results or threads.
+add_subdirectory(common)
+add_subdirectory(model)

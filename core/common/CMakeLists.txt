@@ -1,0 +1,2 @@
+add_library(ss_common STATIC input_error.cpp)
+target_link_libraries(ss_common PUBLIC stancesweep_flags fmt::fmt)

@@ -1,0 +1,1 @@
+# The HDF5 results store: every byte of the store file is written here.

@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app and sets the action to run
+// once parsing succeeds. Actions return the process exit code.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace stancesweep::cli {
+
+using Action = std::function<int()>;
+
+void add_model_info_command(CLI::App& app, Action& action);
+
+}  // namespace stancesweep::cli

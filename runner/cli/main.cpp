@@ -1,0 +1,51 @@
+#include <spdlog/spdlog.h>
+
+#include <exception>
+#include <iostream>
+
+#include "core/common/input_error.h"
+#include "runner/cli/commands.h"
+#include "runner/cli/exit_codes.h"
+#include "runner/cli/logging.h"
+#include "runner/cli/version.h"
+
+using namespace stancesweep;
+
+int main(int argc, char** argv) {
+  CLI::App app{"StanceSweep: parallel, resumable standing-balance perturbation sweeps", "stancesweep"};
+  app.require_subcommand(0, 1);
+  bool show_version = false;
+  std::string log_level = "warn";
+  app.add_flag("--version", show_version, "Print the version and the versions of Simbody, Ipopt, TBB and HDF5");
+  app.add_option("--log-level", log_level, "Log verbosity on stderr")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(cli::kLogLevels), std::end(cli::kLogLevels))))
+      ->capture_default_str();
+
+  cli::Action action;
+  cli::add_model_info_command(app, action);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? cli::kExitSuccess : cli::kExitBadInput;
+  }
+  if (show_version) {
+    std::cout << cli::version_report();
+    return cli::kExitSuccess;
+  }
+  cli::setup_logging(log_level);
+  if (!action) {
+    std::cout << app.help();
+    return cli::kExitBadInput;
+  }
+  try {
+    return action();
+  } catch (const InputError& e) {
+    std::cerr << "stancesweep: error: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "stancesweep: internal error: " << e.what() << "\n";
+    return cli::kExitTasksFailed;
+  }
+}

@@ -1,0 +1,24 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# Tests read reference inputs from ../shared; they never copy them.
+set(SS_TEST_DEFINES
+    STANCESWEEP_SHARED_DIR="${STANCESWEEP_SHARED_DIR}"
+    STANCESWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STANCESWEEP_EXECUTABLE="$<TARGET_FILE:stancesweep>")
+
+add_library(ss_test_support STATIC support/test_paths.cpp support/reference_csv.cpp)
+target_link_libraries(ss_test_support PUBLIC stancesweep_flags GTest::gtest fmt::fmt)
+target_compile_definitions(ss_test_support PUBLIC ${SS_TEST_DEFINES})
+
+# ss_add_test(NAME SOURCES... LIBS ... [LABELS ...])
+function(ss_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ss_test_support GTest::gtest_main ${T_LIBS})
+  add_dependencies(${name} stancesweep)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(runner)

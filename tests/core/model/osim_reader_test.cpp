@@ -1,0 +1,86 @@
+#include "core/model/osim_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "tests/support/test_paths.h"
+
+namespace stancesweep::model {
+namespace {
+
+int count_points(const Model& m, PathPoint::Kind kind) {
+  int n = 0;
+  for (const Muscle& mu : m.muscles)
+    n += int(std::count_if(mu.path.points.begin(), mu.path.points.end(), [&](const PathPoint& p) { return p.kind == kind; }));
+  return n;
+}
+
+TEST(OsimReader, Gait2354HasTheDocumentedStructure) {
+  Model m = read_osim_file(test::reference_model("gait2354_simbody.osim"));
+  EXPECT_EQ(m.bodies.size() - 1, 12u);  // bodies[0] is ground
+  EXPECT_EQ(m.coordinates.size(), 23u);
+  EXPECT_EQ(m.joints.size(), 12u);
+  EXPECT_EQ(m.muscles.size(), 54u);
+  EXPECT_EQ(count_points(m, PathPoint::Kind::Conditional), 12);
+  EXPECT_EQ(count_points(m, PathPoint::Kind::Moving), 4);
+  // 75.1646 kg as the issue states; the file's masses are given to 1e-12 kg.
+  EXPECT_NEAR(m.total_mass(), 75.1646, 1e-9);
+  EXPECT_EQ(m.gravity[1], -9.8066499999999994);
+  EXPECT_NE(m.credits.find("Delp"), std::string::npos);
+}
+
+TEST(OsimReader, Gait2354KneeIsACustomJointWithSplineTranslations) {
+  Model m = read_osim_file(test::reference_model("gait2354_simbody.osim"));
+  const Joint& knee = m.joints.at(*m.find_joint("knee_r"));
+  EXPECT_EQ(knee.type, JointType::Custom);
+  ASSERT_EQ(knee.coordinates.size(), 1u);
+  EXPECT_EQ(m.coordinates[knee.coordinates[0]].name, "knee_angle_r");
+  EXPECT_EQ(m.coordinates[knee.coordinates[0]].motion, MotionType::Rotational);
+  EXPECT_EQ(knee.spatial_transform[3].function.kind, FunctionKind::SimmSpline);
+  EXPECT_EQ(knee.spatial_transform[3].function.x.size(), 12u);
+  EXPECT_EQ(m.bodies[knee.parent_body].name, "femur_r");
+  EXPECT_EQ(m.bodies[knee.child_body].name, "tibia_r");
+  const Coordinate& tx = m.coordinates.at(*m.find_coordinate("pelvis_tx"));
+  EXPECT_EQ(tx.motion, MotionType::Translational);
+}
+
+TEST(OsimReader, Arm26HasWrapObjectsOnItsPaths) {
+  Model m = read_osim_file(test::reference_model("arm26.osim"));
+  EXPECT_EQ(m.coordinates.size(), 2u);
+  EXPECT_EQ(m.muscles.size(), 6u);
+  std::size_t wraps = 0;
+  for (const Body& b : m.bodies) wraps += b.wrap_objects.size();
+  EXPECT_EQ(wraps, 4u);
+  const Muscle& tri = m.muscles.at(*m.find_muscle("TRIlong"));
+  ASSERT_EQ(tri.path.wraps.size(), 3u);
+  const PathWrap& w = tri.path.wraps[1];
+  EXPECT_EQ(m.bodies[w.body].wrap_objects[w.wrap_object].name, "TRIlonghh");
+  EXPECT_EQ(m.bodies[w.body].wrap_objects[w.wrap_object].kind, WrapObject::Kind::Ellipsoid);
+  // Markers are visual only: skipped and listed.
+  EXPECT_TRUE(std::any_of(m.skipped.begin(), m.skipped.end(), [](const SkippedElement& s) { return s.type == "Marker"; }));
+}
+
+TEST(OsimReader, ToyLandingModelImportsContactBushingsAndLimits) {
+  Model m = read_osim_file(test::reference_model("ToyLandingModel.osim"));
+  EXPECT_EQ(m.contact_geometries.size(), 7u);
+  EXPECT_EQ(m.hunt_crossley_forces.size(), 2u);
+  EXPECT_EQ(m.bushings.size(), 3u);
+  EXPECT_EQ(m.coordinate_limits.size(), 3u);
+  const HuntCrossleyForce& foot = m.hunt_crossley_forces[0];
+  ASSERT_EQ(foot.contacts.size(), 1u);
+  EXPECT_EQ(foot.contacts[0].geometries.size(), 4u);
+  EXPECT_EQ(foot.contacts[0].stiffness, 1e8);
+  const BushingForce& back = m.bushings[0];
+  EXPECT_EQ(m.bodies[m.frame_body(back.frame1)].name, "pelvis");
+  EXPECT_EQ(m.bodies[m.frame_body(back.frame2)].name, "torso");
+  EXPECT_EQ(m.coordinates[m.coordinate_limits[1].coordinate].name, "knee_angle_r");
+  // Its reflex controller is skipped and listed, not silently dropped.
+  EXPECT_TRUE(std::any_of(m.skipped.begin(), m.skipped.end(),
+                          [](const SkippedElement& s) { return s.type == "ToyReflexController"; }));
+  int locked = int(std::count_if(m.coordinates.begin(), m.coordinates.end(), [](const Coordinate& c) { return c.locked; }));
+  EXPECT_GE(locked, 4);
+}
+
+}  // namespace
+}  // namespace stancesweep::model

@@ -1,0 +1,1 @@
+ss_add_test(test_cli SOURCES cli_test.cpp)

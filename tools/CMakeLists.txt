@@ -1,0 +1,1 @@
+# Project tools (model bundler, benchmarks).
