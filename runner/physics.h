@@ -1,0 +1,59 @@
+#pragma once
+// The boundary between the runner (plan, threads, store) and the science in
+// core/. The runner sees only this interface, so it can be exercised with a
+// trivial physics (make_dry_physics) in tests and benchmarks.
+#include <atomic>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/simulate/trajectory.h"
+#include "runner/plan/plan.h"
+
+namespace stancesweep::runner {
+
+// Result of one static optimisation (one co-activation level).
+struct LevelOutcome {
+  bool ok = false;                    // converged (possibly to the nearest feasible stiffness)
+  std::string status;                 // Ipopt's status, e.g. "Solve_Succeeded"
+  std::string error;                  // empty unless !ok
+  int iterations = 0;
+  double objective = 0.0;
+  double max_constraint_violation = 0.0;
+  double max_activation = 0.0;
+  // Achieved flexion stiffness (Nm/rad, mean of both legs) with SRS and Hill muscle stiffness.
+  double hip_stiffness_srs = 0.0, knee_stiffness_srs = 0.0, ankle_stiffness_srs = 0.0;
+  double hip_stiffness_hill = 0.0, knee_stiffness_hill = 0.0, ankle_stiffness_hill = 0.0;
+  std::vector<double> activations;    // one per muscle, layout order
+  std::vector<double> muscle_forces_N;  // tendon force at the posture, one per muscle
+  double wall_time_s = 0.0;
+};
+
+// Result of one perturbation simulation.
+struct TaskOutcome {
+  bool ok = false;            // false: the task failed (error says why); the sweep goes on
+  std::string error;
+  double time_to_fall_s = 0.0;  // from t = 0; <= 0 if it left the BOS during the perturbation
+  bool fell = false;            // false: still standing at t_end
+  double stability_index = 0.0;
+  double wall_time_s = 0.0;
+  long integrator_steps = 0;
+  simulate::Trajectory trajectory;  // empty when the specification keeps none
+};
+
+class Physics {
+ public:
+  virtual ~Physics() = default;
+  virtual const simulate::TrajectoryLayout& layout() const = 0;
+  // Both may be called from many threads at once; they share nothing mutable.
+  virtual LevelOutcome optimise(const plan::Level& level) const = 0;
+  virtual TaskOutcome simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
+                               const std::atomic<bool>& cancel) const = 0;
+};
+
+// Deterministic, nearly free stand-in physics: outcomes are functions of the
+// inputs' ids only. For runner tests and the scheduling benchmark.
+std::unique_ptr<Physics> make_dry_physics(const spec::SweepSpec& spec, const plan::Plan& plan);
+
+}  // namespace stancesweep::runner

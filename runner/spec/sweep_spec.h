@@ -1,0 +1,151 @@
+#pragma once
+// The sweep specification: what `stancesweep run SPEC.toml` reads, validated and
+// with every default filled in. Section and key names are a public contract
+// (shared/docs/interface.md, schemas/sweep.schema.json). Units are in the names
+// where a type does not carry them; angles a user types are in degrees.
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace stancesweep::spec {
+
+enum class MuscleModel { Hill, Srs };
+enum class TendonMode { Compliant, Rigid };
+enum class StiffnessEstimate { Srs, Hill };
+
+const char* to_string(MuscleModel m);  // "hill", "srs"
+const char* to_string(TendonMode t);   // "compliant", "rigid"
+const char* to_string(StiffnessEstimate s);
+
+// [model]
+struct ModelSection {
+  std::string file;             // as written in the specification
+  std::string resolved_file;    // absolute path (relative paths are relative to the spec file's folder)
+  std::string posture = "stance";  // "stance" (method.md 2.2) or "model-default"
+  // Coordinate overrides on top of the posture: degrees for rotational coordinates,
+  // metres for translational ones. Key [model.posture_overrides].
+  std::map<std::string, double> posture_overrides;
+  bool solve_equilibrium = true;  // solve pelvis height and horizontal position (issue 4)
+  bool optimise_posture = false;  // full posture optimisation of method.md 2.2
+};
+
+// [rig.platform]
+struct PlatformSection {
+  double size_m = 1.0;        // side of the square plate
+  double thickness_m = 0.02;
+};
+
+// One contact sphere fixed to a body. [[rig.contact.spheres]]
+struct ContactSphereSpec {
+  std::string name;
+  std::string body;
+  std::array<double, 3> location_m{};  // in the body frame
+  double radius_m = 0.02;
+};
+
+// [rig.contact]: Hunt-Crossley with friction; defaults as OpenSim's ToyLandingModel.
+struct ContactSection {
+  std::vector<ContactSphereSpec> spheres;  // empty: the documented defaults for calcn_*/toes_* feet
+  double stiffness = 1.0e8;                // N/m^2 (Hertz plane-sphere stiffness, as OpenSim)
+  double dissipation = 0.5;                // s/m
+  double static_friction = 0.9;
+  double dynamic_friction = 0.9;
+  double viscous_friction = 0.6;           // s/m
+  double transition_velocity = 0.1;        // m/s
+};
+
+// [rig.bushings.knee], [rig.bushings.back]. Neutral at the initial posture, so a
+// bushing adds stiffness and damping but no force at the start.
+struct BushingSpec {
+  bool enabled = true;
+  std::array<double, 3> rotational_stiffness_Nm_per_rad{};
+  std::array<double, 3> rotational_damping_Nms_per_rad{};
+  std::array<double, 3> translational_stiffness_N_per_m{};
+  std::array<double, 3> translational_damping_Ns_per_m{};
+};
+
+// [rig.limits.knee], [rig.limits.lumbar]: OpenSim CoordinateLimitForce semantics.
+struct LimitSpec {
+  bool enabled = true;
+  double upper_limit_deg = 0.0;
+  double lower_limit_deg = 0.0;
+  double upper_stiffness_Nm_per_deg = 20.0;
+  double lower_stiffness_Nm_per_deg = 20.0;
+  double damping_Nms_per_deg = 0.25;
+  double transition_deg = 10.0;
+};
+
+struct RigSection {
+  PlatformSection platform;
+  ContactSection contact;
+  BushingSpec knee_bushing{true, {10, 10, 10}, {0.5, 0.5, 0.5}, {}, {}};
+  BushingSpec back_bushing{true, {50, 50, 10}, {1, 1, 0}, {}, {}};
+  LimitSpec knee_limit{true, -5.0, -120.0, 20.0, 10.0, 0.25, 10.0};
+  LimitSpec lumbar_limit{true, 25.0, -35.0, 20.0, 20.0, 0.25, 10.0};
+};
+
+// [muscles]
+struct MusclesSection {
+  std::vector<MuscleModel> models{MuscleModel::Hill, MuscleModel::Srs};
+  TendonMode tendon = TendonMode::Compliant;
+  double srs_gamma = 23.4;        // k_M = gamma * f_M / l_M_opt
+  double srs_dissipation = 0.0;   // s/m, PathSpring-style (1 + d * dl/dt)
+  bool activation_dynamics = false;  // false: activations held constant (open loop)
+};
+
+// [coactivation]
+struct CoactivationSection {
+  std::string target_joint = "knee";            // knee, hip or ankle: both legs' flexion coordinates
+  std::vector<double> levels_Nm_per_rad;        // target joint stiffness per level, sorted, unique
+  bool include_base = true;                     // the minimum-activation level without a stiffness target
+  double activation_exponent = 2.0;             // minimise sum a_i^p
+  std::optional<double> min_activation;         // unset: each muscle's minimum_activation
+  StiffnessEstimate stiffness_estimate = StiffnessEstimate::Srs;
+  bool reserve_actuators = false;
+  double reserve_penalty = 1.0e3;
+  double tolerance = 1.0e-10;                   // Ipopt tol
+  int max_iterations = 3000;
+};
+
+// [perturbation]
+struct PerturbationSection {
+  std::vector<double> displacements_m;  // sorted, unique; forward positive
+  double duration_s = 0.25;             // the platform moves during [-duration, 0]
+  std::string profile = "quintic";      // s(u) = 10u^3 - 15u^4 + 6u^5
+};
+
+// [simulation]
+struct SimulationSection {
+  double t_end_s = 2.0;
+  std::string integrator = "rk-merson";  // rk-merson, rk3, rk2, rk38, verlet, cpodes
+  double accuracy = 1.0e-9;
+  double max_step_s = 0.01;
+  double output_rate_Hz = 100.0;
+  double wall_clock_limit_s = 900.0;     // a task running longer fails
+};
+
+// [output]
+struct OutputSection {
+  bool trajectories = true;   // keep per-task trajectories
+  bool muscle_forces = false; // include muscle tendon forces in trajectories
+};
+
+struct SweepSpec {
+  ModelSection model;
+  RigSection rig;
+  MusclesSection muscles;
+  CoactivationSection coactivation;
+  PerturbationSection perturbation;
+  SimulationSection simulation;
+  OutputSection output;
+
+  std::string source_file;                 // as given on the command line
+  std::string source_text;                 // the file's text, unchanged
+  std::vector<std::string> overrides;      // --set section.key=VALUE, in order
+  std::string effective_toml;              // the specification after overrides, serialised canonically
+  std::string sha256;                      // of effective_toml: the study's identity
+};
+
+}  // namespace stancesweep::spec
