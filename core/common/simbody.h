@@ -7,6 +7,12 @@
 // We redefine the macro that declares those classes before any of them is
 // declared. The replacement has the same layout (one int), the same members and
 // the same meaning, and adds the comparison of two indices that C++20 needs.
+//
+// GCC 12 also reports -Warray-bounds false positives inside Simbody's Vec/Mat
+// templates (Rotation's identity constructor writes a strided diagonal); the
+// pragma below silences them for Simbody's header lines only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
 #include <SimTKcommon/internal/common.h>
 
 #include <concepts>
@@ -80,3 +86,4 @@ class IndexBase {
   };
 
 #include <Simbody.h>
+#pragma GCC diagnostic pop

@@ -642,7 +642,7 @@ FunctionSpec Reader::read_function(const XMLElement* f) const {
     const XMLElement* c = child(f, "coefficients");
     fn.coefficients = c ? numbers(c) : std::vector<double>{1.0, 0.0};
     if (fn.coefficients.size() != 2) fail(c, fmt::format("expected 2 coefficients (slope intercept), found {}", fn.coefficients.size()));
-  } else if (type == "SimmSpline" || type == "NaturalCubicSpline") {
+  } else if (type == "SimmSpline") {
     check_children(f, {"x", "y"});
     fn.kind = FunctionKind::SimmSpline;
     knots(fn);

@@ -1,0 +1,17 @@
+#include "core/multibody/simtk_function.h"
+
+namespace stancesweep::multibody {
+
+double SimTKFunction::calcValue(const SimTK::Vector& x) const { return function_.value(argument(x)); }
+
+double SimTKFunction::calcDerivative(const SimTK::Array_<int>& components, const SimTK::Vector& x) const {
+  if (arguments_ == 0) return 0.0;
+  model::FunctionValue v = function_.evaluate(x[0]);
+  switch (components.size()) {
+    case 1: return v.df;
+    case 2: return v.ddf;
+    default: return 0.0;  // Simbody asks for at most the second derivative (getMaxDerivativeOrder)
+  }
+}
+
+}  // namespace stancesweep::multibody

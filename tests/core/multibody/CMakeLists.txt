@@ -1,0 +1,1 @@
+ss_add_test(test_multibody SOURCES inverse_dynamics_test.cpp model_system_test.cpp LIBS ss_multibody)
