@@ -2,3 +2,4 @@
 # simulation and metrics. Nothing here knows about files of results or threads.
 add_subdirectory(common)
 add_subdirectory(model)
+add_subdirectory(multibody)
