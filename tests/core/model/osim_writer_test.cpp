@@ -1,0 +1,56 @@
+// The writer round-trips models, and the bundled model is exactly what the
+// project's tool makes from the reference copy.
+#include "core/model/osim_writer.h"
+
+#include <gtest/gtest.h>
+
+#include "core/model/osim_reader.h"
+#include "tests/support/test_paths.h"
+
+namespace stancesweep::model {
+namespace {
+
+class RoundTrip : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RoundTrip, WritingWhatWeReadIsAFixedPoint) {
+  Model original = read_osim_file(test::reference_model(GetParam()));
+  std::string once = write_osim_text(original);
+  Model again = read_osim_text(once, "written.osim");
+  EXPECT_EQ(write_osim_text(again), once);
+  EXPECT_EQ(again.bodies.size(), original.bodies.size());
+  EXPECT_EQ(again.coordinates.size(), original.coordinates.size());
+  EXPECT_EQ(again.muscles.size(), original.muscles.size());
+  EXPECT_EQ(again.offset_frames.size(), original.offset_frames.size());
+  EXPECT_EQ(again.contact_geometries.size(), original.contact_geometries.size());
+  EXPECT_EQ(again.bushings.size(), original.bushings.size());
+  EXPECT_EQ(again.coordinate_limits.size(), original.coordinate_limits.size());
+  // Bit-exact numbers: 17 significant digits round-trip every double.
+  EXPECT_EQ(again.total_mass(), original.total_mass());
+  for (std::size_t m = 0; m < original.muscles.size(); ++m) {
+    EXPECT_EQ(again.muscles[m].thelen.tendon_slack_length, original.muscles[m].thelen.tendon_slack_length);
+    EXPECT_EQ(again.muscles[m].path.points.size(), original.muscles[m].path.points.size());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ReferenceModels, RoundTrip,
+                         ::testing::Values("gait2354_simbody.osim", "arm26.osim", "ToyLandingModel.osim"));
+
+TEST(BundledModel, IsWhatTheBundlerMakesFromTheReference) {
+  std::string out = test::temp_dir("bundle") + "/gait2354.osim";
+  std::string cmd = std::string("'") + STANCESWEEP_BUNDLE_MODEL + "' '" +
+                    test::reference_model("gait2354_simbody.osim") + "' '" + out + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(test::read_text(out), test::read_text(test::source_path("models/gait2354.osim")))
+      << "models/gait2354.osim is stale: run `cmake --build build --target update-bundled-model`";
+}
+
+TEST(BundledModel, CreditsTheAuthorsAndLicense) {
+  std::string text = test::read_text(test::source_path("models/gait2354.osim"));
+  EXPECT_NE(text.find("CC BY 3.0"), std::string::npos);
+  Model m = read_osim_file(test::source_path("models/gait2354.osim"));
+  EXPECT_NE(m.credits.find("Delp S.L."), std::string::npos);
+  EXPECT_NE(m.credits.find("Seth A."), std::string::npos);
+}
+
+}  // namespace
+}  // namespace stancesweep::model
