@@ -1,4 +1,11 @@
 # Compiler settings shared by every StanceSweep target.
+
+# Debian's libSimTK is built without NDEBUG and State's layout depends on it, so
+# optimised builds keep assertions on (core/common/simbody.h explains).
+foreach(config RELEASE RELWITHDEBINFO MINSIZEREL)
+  string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${config} "${CMAKE_CXX_FLAGS_${config}}")
+  string(REPLACE "-DNDEBUG" "" CMAKE_C_FLAGS_${config} "${CMAKE_C_FLAGS_${config}}")
+endforeach()
 option(STANCESWEEP_WERROR "Treat warnings as errors" OFF)
 set(STANCESWEEP_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 

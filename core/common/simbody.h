@@ -11,6 +11,14 @@
 // GCC 12 also reports -Warray-bounds false positives inside Simbody's Vec/Mat
 // templates (Rotation's identity constructor writes a strided diagonal); the
 // pragma below silences them for Simbody's header lines only.
+//
+// Debian builds Simbody without NDEBUG, and some Simbody classes (State's cache
+// entries) have extra members unless NDEBUG is defined. Code that includes
+// Simbody must therefore be compiled without NDEBUG too, or the two sides
+// disagree about object layouts (cmake/StanceSweepOptions.cmake removes it).
+#ifdef NDEBUG
+#error "Simbody headers must be compiled without NDEBUG to match Debian's libSimTK (see core/common/simbody.h)"
+#endif
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Warray-bounds"
 #include <SimTKcommon/internal/common.h>
