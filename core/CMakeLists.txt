@@ -3,3 +3,4 @@
 add_subdirectory(common)
 add_subdirectory(model)
 add_subdirectory(multibody)
+add_subdirectory(forces)
