@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "core/multibody/joint_transform.h"
 #include "core/multibody/simtk_function.h"
 
 namespace stancesweep::multibody {
@@ -30,20 +31,6 @@ std::vector<int> joints_in_tree_order(const model::Model& m) {
   return order;
 }
 
-// The constant transform of a CustomJoint without coordinates.
-Transform constant_custom_transform(const model::Joint& joint) {
-  Rotation R;
-  for (int i = 0; i < 3; ++i) {
-    const model::TransformAxis& a = joint.spatial_transform[i];
-    R = R * Rotation(model::ScalarFunction(a.function).value(0.0), UnitVec3(to_vec3(a.axis)));
-  }
-  Vec3 p(0);
-  for (int i = 3; i < 6; ++i) {
-    const model::TransformAxis& a = joint.spatial_transform[i];
-    p += model::ScalarFunction(a.function).value(0.0) * Vec3(UnitVec3(to_vec3(a.axis)));
-  }
-  return Transform(R, p);
-}
 }  // namespace
 
 MassProperties mass_properties(const model::Body& body) {
@@ -51,12 +38,6 @@ MassProperties mass_properties(const model::Body& body) {
   Inertia about_com(Vec3(in[0], in[1], in[2]), Vec3(in[3], in[4], in[5]));
   Vec3 com = to_vec3(body.mass_center);
   return MassProperties(body.mass, com, about_com.shiftFromMassCenter(com, body.mass));
-}
-
-Transform offset_transform(const model::Vec3& translation, const model::Vec3& xyz) {
-  Rotation R;
-  R.setRotationToBodyFixedXYZ(to_vec3(xyz));
-  return Transform(R, to_vec3(translation));
 }
 
 ModelSystem::ModelSystem(const model::Model& model)
@@ -72,11 +53,7 @@ ModelSystem::ModelSystem(const model::Model& model)
   lock_coordinates();
 }
 
-Transform ModelSystem::frame_in_body(int frame) const {
-  if (model_.frame_is_body(frame)) return Transform();
-  const model::OffsetFrame& f = model_.offset_frame(frame);
-  return frame_in_body(f.parent) * offset_transform(f.translation, f.orientation);
-}
+Transform ModelSystem::frame_in_body(int frame) const { return multibody::frame_in_body(model_, frame); }
 
 void ModelSystem::add_joint(const model::Joint& joint) {
   MobilizedBody& parent = matter_.updMobilizedBody(mobod(joint.parent_body));
@@ -87,7 +64,7 @@ void ModelSystem::add_joint(const model::Joint& joint) {
   switch (joint.type) {
     case model::JointType::Custom: {
       if (joint.coordinates.empty()) {
-        mobilized = MobilizedBody::Weld(parent, X_PF * constant_custom_transform(joint), body, X_BM);
+        mobilized = MobilizedBody::Weld(parent, X_PF * mobilizer_transform(joint, {}), body, X_BM);
         break;
       }
       std::vector<const Function*> functions;

@@ -13,6 +13,7 @@
 
 #include "core/common/simbody.h"
 #include "core/model/model.h"
+#include "core/multibody/joint_transform.h"
 
 namespace stancesweep::multibody {
 
@@ -77,6 +78,5 @@ class ModelSystem {
 // Body mass properties about the body origin, from OpenSim's mass, mass center
 // and inertia about the mass center.
 SimTK::MassProperties mass_properties(const model::Body& body);
-SimTK::Transform offset_transform(const model::Vec3& translation, const model::Vec3& xyz_body_fixed);
 
 }  // namespace stancesweep::multibody

@@ -52,3 +52,36 @@ TEST(ModelSystem, LockedCoordinatesOfTheLandingModelStayPut) {
 
 }  // namespace
 }  // namespace stancesweep::multibody
+
+namespace stancesweep::multibody {
+namespace {
+
+TEST(JointTransform, EqualsSimbodysMobilizerTransformsAndBodyPoses) {
+  ModelSystem ms(model::read_osim_file(test::reference_model("gait2354_simbody.osim")));
+  ms.realize_topology();
+  SimTK::State s = ms.default_state();
+  std::vector<double> q;
+  for (std::size_t c = 0; c < ms.model().coordinates.size(); ++c) {
+    const model::Coordinate& coord = ms.model().coordinates[c];
+    q.push_back(coord.range_min + (0.3 + 0.017 * double(c)) * (coord.range_max - coord.range_min) * 0.5);
+    ms.set_q(s, int(c), q.back());
+  }
+  ms.system().realize(s, SimTK::Stage::Position);
+  std::vector<SimTK::Transform> poses = body_poses(ms.model(), q);
+  for (std::size_t b = 1; b < ms.model().bodies.size(); ++b) {
+    const SimTK::MobilizedBody& mb = ms.mobilized_body(int(b));
+    SimTK::Transform X = mb.getBodyTransform(s);
+    // Same products of the same rotations; only rounding differs.
+    EXPECT_LT((X.p() - poses[b].p()).norm(), 1e-13) << ms.model().bodies[b].name;
+    EXPECT_LT((X.R().asMat33() - poses[b].R().asMat33()).norm(), 1e-13) << ms.model().bodies[b].name;
+  }
+  for (const model::Joint& j : ms.model().joints) {
+    std::vector<double> qj;
+    for (int c : j.coordinates) qj.push_back(q[c]);
+    SimTK::Transform X_FM = ms.mobilized_body(j.child_body).getMobilizerTransform(s);
+    EXPECT_LT((X_FM.p() - mobilizer_transform(j, qj).p()).norm(), 1e-14) << j.name;
+  }
+}
+
+}  // namespace
+}  // namespace stancesweep::multibody
