@@ -71,8 +71,10 @@ std::string thelen_problem(const ThelenParameters& p) {
   if (!(p.maximum_pennation_angle > p.pennation_angle_at_optimal) || p.maximum_pennation_angle >= M_PI / 2 + 1e-12)
     return fmt::format("maximum_pennation_angle must lie in (pennation_angle_at_optimal, pi/2], found {}",
                        p.maximum_pennation_angle);
-  if (p.minimum_activation < 0.0 || p.minimum_activation >= 1.0)
-    return fmt::format("minimum_activation must lie in [0, 1), found {}", p.minimum_activation);
+  // OpenSim 4's Thelen2003Muscle refuses less than 0.01: its compliant tendon
+  // state divides by the activation.
+  if (p.minimum_activation < 0.01 || p.minimum_activation >= 1.0)
+    return fmt::format("minimum_activation must lie in [0.01, 1), found {}", p.minimum_activation);
   if (!(p.fv_linear_extrap_threshold > 1.0 / p.Flen) || p.fv_linear_extrap_threshold > 1.0)
     return fmt::format("fv_linear_extrap_threshold must lie in (1/Flen, 1], found {}", p.fv_linear_extrap_threshold);
   return {};
