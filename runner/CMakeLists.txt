@@ -1,5 +1,15 @@
 # Specification -> plan -> execution on TBB, and the command line that drives it.
-add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/model_info.cpp)
+# The sweep specification (TOML) and the plan it expands into. SHA-256 from
+# OpenSSL's libcrypto (Debian libssl-dev).
+pkg_check_modules(LIBCRYPTO REQUIRED IMPORTED_TARGET libcrypto)
+add_library(ss_spec STATIC spec/sweep_spec.cpp spec/axis.cpp spec/did_you_mean.cpp spec/toml_fields.cpp spec/overrides.cpp
+            spec/canonical_toml.cpp spec/sha256.cpp spec/spec_sections.cpp spec/spec_reader.cpp spec/model_consistency.cpp
+            plan/plan.cpp)
+target_link_libraries(ss_spec PUBLIC ss_model stancesweep_flags tomlplusplus::tomlplusplus PRIVATE fmt::fmt PkgConfig::LIBCRYPTO)
+
+add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/model_info.cpp cli/validate.cpp)
+
+target_link_libraries(ss_cli PUBLIC ss_spec)
 target_link_libraries(ss_cli PUBLIC ss_model stancesweep_flags CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE stancesweep_simbody PkgConfig::IPOPT TBB::tbb stancesweep_hdf5)
 

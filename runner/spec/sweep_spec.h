@@ -19,6 +19,15 @@ const char* to_string(MuscleModel m);  // "hill", "srs"
 const char* to_string(TendonMode t);   // "compliant", "rigid"
 const char* to_string(StiffnessEstimate s);
 
+// Every value each choice accepts, in the order messages and docs list them.
+inline constexpr std::array kMuscleModels{MuscleModel::Hill, MuscleModel::Srs};
+inline constexpr std::array kTendonModes{TendonMode::Compliant, TendonMode::Rigid};
+inline constexpr std::array kStiffnessEstimates{StiffnessEstimate::Srs, StiffnessEstimate::Hill};
+inline constexpr std::array<const char*, 2> kPostures{"stance", "model-default"};
+inline constexpr std::array<const char*, 3> kTargetJoints{"knee", "hip", "ankle"};
+inline constexpr std::array<const char*, 6> kIntegrators{"rk-merson", "rk3", "rk2", "rk38", "verlet", "cpodes"};
+inline constexpr std::array<const char*, 1> kPerturbationProfiles{"quintic"};
+
 // [model]
 struct ModelSection {
   std::string file;             // as written in the specification
@@ -29,12 +38,16 @@ struct ModelSection {
   std::map<std::string, double> posture_overrides;
   bool solve_equilibrium = true;  // solve pelvis height and horizontal position (issue 4)
   bool optimise_posture = false;  // full posture optimisation of method.md 2.2
+
+  bool operator==(const ModelSection&) const = default;
 };
 
 // [rig.platform]
 struct PlatformSection {
   double size_m = 1.0;        // side of the square plate
   double thickness_m = 0.02;
+
+  bool operator==(const PlatformSection&) const = default;
 };
 
 // One contact sphere fixed to a body. [[rig.contact.spheres]]
@@ -43,6 +56,8 @@ struct ContactSphereSpec {
   std::string body;
   std::array<double, 3> location_m{};  // in the body frame
   double radius_m = 0.02;
+
+  bool operator==(const ContactSphereSpec&) const = default;
 };
 
 // [rig.contact]: Hunt-Crossley with friction; defaults as OpenSim's ToyLandingModel.
@@ -54,6 +69,8 @@ struct ContactSection {
   double dynamic_friction = 0.9;
   double viscous_friction = 0.6;           // s/m
   double transition_velocity = 0.1;        // m/s
+
+  bool operator==(const ContactSection&) const = default;
 };
 
 // [rig.bushings.knee], [rig.bushings.back]. Neutral at the initial posture, so a
@@ -64,6 +81,8 @@ struct BushingSpec {
   std::array<double, 3> rotational_damping_Nms_per_rad{};
   std::array<double, 3> translational_stiffness_N_per_m{};
   std::array<double, 3> translational_damping_Ns_per_m{};
+
+  bool operator==(const BushingSpec&) const = default;
 };
 
 // [rig.limits.knee], [rig.limits.lumbar]: OpenSim CoordinateLimitForce semantics.
@@ -75,6 +94,8 @@ struct LimitSpec {
   double lower_stiffness_Nm_per_deg = 20.0;
   double damping_Nms_per_deg = 0.25;
   double transition_deg = 10.0;
+
+  bool operator==(const LimitSpec&) const = default;
 };
 
 struct RigSection {
@@ -84,6 +105,8 @@ struct RigSection {
   BushingSpec back_bushing{true, {50, 50, 10}, {1, 1, 0}, {}, {}};
   LimitSpec knee_limit{true, -5.0, -120.0, 20.0, 10.0, 0.25, 10.0};
   LimitSpec lumbar_limit{true, 25.0, -35.0, 20.0, 20.0, 0.25, 10.0};
+
+  bool operator==(const RigSection&) const = default;
 };
 
 // [muscles]
@@ -93,6 +116,8 @@ struct MusclesSection {
   double srs_gamma = 23.4;        // k_M = gamma * f_M / l_M_opt
   double srs_dissipation = 0.0;   // s/m, PathSpring-style (1 + d * dl/dt)
   bool activation_dynamics = false;  // false: activations held constant (open loop)
+
+  bool operator==(const MusclesSection&) const = default;
 };
 
 // [coactivation]
@@ -107,6 +132,8 @@ struct CoactivationSection {
   double reserve_penalty = 1.0e3;
   double tolerance = 1.0e-10;                   // Ipopt tol
   int max_iterations = 3000;
+
+  bool operator==(const CoactivationSection&) const = default;
 };
 
 // [perturbation]
@@ -114,6 +141,8 @@ struct PerturbationSection {
   std::vector<double> displacements_m;  // sorted, unique; forward positive
   double duration_s = 0.25;             // the platform moves during [-duration, 0]
   std::string profile = "quintic";      // s(u) = 10u^3 - 15u^4 + 6u^5
+
+  bool operator==(const PerturbationSection&) const = default;
 };
 
 // [simulation]
@@ -124,12 +153,16 @@ struct SimulationSection {
   double max_step_s = 0.01;
   double output_rate_Hz = 100.0;
   double wall_clock_limit_s = 900.0;     // a task running longer fails
+
+  bool operator==(const SimulationSection&) const = default;
 };
 
 // [output]
 struct OutputSection {
   bool trajectories = true;   // keep per-task trajectories
   bool muscle_forces = false; // include muscle tendon forces in trajectories
+
+  bool operator==(const OutputSection&) const = default;
 };
 
 struct SweepSpec {
@@ -146,6 +179,8 @@ struct SweepSpec {
   std::vector<std::string> overrides;      // --set section.key=VALUE, in order
   std::string effective_toml;              // the specification after overrides, serialised canonically
   std::string sha256;                      // of effective_toml: the study's identity
+
+  bool operator==(const SweepSpec&) const = default;
 };
 
 }  // namespace stancesweep::spec

@@ -1,1 +1,3 @@
 ss_add_test(test_cli SOURCES cli_test.cpp)
+add_subdirectory(spec)
+add_subdirectory(plan)

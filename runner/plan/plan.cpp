@@ -1,0 +1,105 @@
+#include "runner/plan/plan.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <limits>
+
+#include "runner/spec/axis.h"
+
+namespace stancesweep::plan {
+
+namespace {
+
+constexpr std::uint64_t kFnvOffsetBasis = 14695981039346656037ULL;
+constexpr std::uint64_t kFnvPrime = 1099511628211ULL;
+constexpr std::uint64_t kNonNegativeInt64 = 0x7fffffffffffffffULL;
+
+std::vector<Level> make_levels(const spec::CoactivationSection& coactivation) {
+  std::vector<Level> levels;
+  if (coactivation.include_base) levels.push_back({kBaseLevelId, true, std::numeric_limits<double>::quiet_NaN()});
+  for (double target : coactivation.levels_Nm_per_rad) levels.push_back({level_id_for(target), false, target});
+  return levels;
+}
+
+std::vector<Config> make_configs(const std::vector<spec::MuscleModel>& models, const std::vector<Level>& levels) {
+  std::vector<Config> configs;
+  for (spec::MuscleModel model : models)
+    for (std::size_t level = 0; level < levels.size(); ++level) configs.push_back({config_id_for(model, levels[level].level_id), model, level});
+  return configs;
+}
+
+std::vector<Task> make_tasks(const std::vector<Config>& configs, const std::vector<double>& displacements_m) {
+  std::vector<Task> tasks;
+  tasks.reserve(configs.size() * displacements_m.size());
+  for (std::size_t config = 0; config < configs.size(); ++config)
+    for (double d : displacements_m) tasks.push_back({task_id_for(configs[config].config_id, d), config, d});
+  return tasks;
+}
+
+}  // namespace
+
+Plan make_plan(const spec::SweepSpec& spec) {
+  Plan plan;
+  plan.levels = make_levels(spec.coactivation);
+  plan.configs = make_configs(spec.muscles.models, plan.levels);
+  plan.tasks = make_tasks(plan.configs, spec.perturbation.displacements_m);
+  return plan;
+}
+
+std::string level_id_for(double target_Nm_per_rad) {
+  char digits[400];  // fixed notation of the largest double needs 309 digits
+  auto end = std::to_chars(digits, digits + sizeof digits, target_Nm_per_rad, std::chars_format::fixed).ptr;
+  return fmt::format("k{}", std::string_view(digits, end));
+}
+
+std::string config_id_for(spec::MuscleModel muscle_model, const std::string& level_id) {
+  return fmt::format("{}-{}", spec::to_string(muscle_model), level_id);
+}
+
+std::string task_key(const std::string& config_id, double displacement_m) {
+  return config_id + "|" + spec::axis_value_key(displacement_m);
+}
+
+std::uint64_t fnv1a_64(std::string_view bytes) {
+  std::uint64_t hash = kFnvOffsetBasis;
+  for (unsigned char byte : bytes) hash = (hash ^ byte) * kFnvPrime;
+  return hash;
+}
+
+std::int64_t task_id_for(const std::string& config_id, double displacement_m) {
+  return static_cast<std::int64_t>(fnv1a_64(task_key(config_id, displacement_m)) & kNonNegativeInt64);
+}
+
+const Level* find_level(const Plan& plan, std::string_view level_id) {
+  auto it = std::find_if(plan.levels.begin(), plan.levels.end(), [&](const Level& l) { return l.level_id == level_id; });
+  return it == plan.levels.end() ? nullptr : &*it;
+}
+
+const Config* find_config(const Plan& plan, std::string_view config_id) {
+  auto it = std::find_if(plan.configs.begin(), plan.configs.end(), [&](const Config& c) { return c.config_id == config_id; });
+  return it == plan.configs.end() ? nullptr : &*it;
+}
+
+const Task* find_task(const Plan& plan, std::int64_t task_id) {
+  auto it = std::find_if(plan.tasks.begin(), plan.tasks.end(), [&](const Task& t) { return t.task_id == task_id; });
+  return it == plan.tasks.end() ? nullptr : &*it;
+}
+
+const Task* find_task(const Plan& plan, std::string_view config_id, double displacement_m) {
+  const Config* config = find_config(plan, config_id);
+  if (!config) return nullptr;
+  std::string wanted = spec::axis_value_key(displacement_m);
+  for (const Task& t : tasks_of(plan, std::size_t(config - plan.configs.data())))
+    if (spec::axis_value_key(t.displacement_m) == wanted) return &t;
+  return nullptr;
+}
+
+std::span<const Task> tasks_of(const Plan& plan, std::size_t config) {
+  auto first = std::find_if(plan.tasks.begin(), plan.tasks.end(), [&](const Task& t) { return t.config == config; });
+  auto last = std::find_if(first, plan.tasks.end(), [&](const Task& t) { return t.config != config; });
+  return {first, last};
+}
+
+}  // namespace stancesweep::plan

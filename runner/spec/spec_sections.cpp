@@ -1,0 +1,218 @@
+#include "runner/spec/spec_sections.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace stancesweep::spec {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class Enum, std::size_t N>
+std::vector<const char*> names_of(const std::array<Enum, N>& all) {
+  std::vector<const char*> names;
+  for (Enum e : all) names.push_back(to_string(e));
+  return names;
+}
+
+template <class Enum, std::size_t N>
+Enum from_name(const std::array<Enum, N>& all, std::string_view name) {
+  return *std::find_if(all.begin(), all.end(), [&](Enum e) { return name == to_string(e); });
+}
+
+template <class Enum, std::size_t N>
+Enum enum_choice(Fields& f, std::string_view key, Enum fallback, const std::array<Enum, N>& all) {
+  return from_name(all, f.choice(key, to_string(fallback), names_of(all)));
+}
+
+NumberRule at_least(double bound) { return {"", std::nullopt, bound, std::nullopt}; }
+NumberRule in_zero_to_one() { return {"", std::nullopt, 0.0, 1.0}; }     // [0, 1)
+NumberRule inside_zero_to_one() { return {"", 0.0, std::nullopt, 1.0}; }  // (0, 1)
+
+// ------------------------------------------------------------------ [model]
+std::string resolve_model_file(Fields& f, const std::string& file, const fs::path& spec_folder) {
+  // An absolute `file` replaces the folder in operator/.
+  fs::path path = fs::absolute(spec_folder / file).lexically_normal();
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+    f.fail("file", fmt::format("model file not found: {} (a relative path is relative to the specification's folder)", path.string()));
+  if (!fs::is_regular_file(path, ec)) f.fail("file", fmt::format("{} is not a file; expected an OpenSim model file (.osim)", path.string()));
+  return path.string();
+}
+
+// ------------------------------------------------------------------ [rig]
+PlatformSection read_platform(Fields f) {
+  PlatformSection p;
+  p.size_m = f.number("size_m", p.size_m, positive("m"));
+  p.thickness_m = f.number("thickness_m", p.thickness_m, positive("m"));
+  f.finish();
+  return p;
+}
+
+ContactSphereSpec read_sphere(Fields f) {
+  ContactSphereSpec s;
+  s.name = f.required_text("name", "a name for the contact sphere");
+  s.body = f.required_text("body", "the name of the model body the sphere is fixed to");
+  if (!f.has("location_m")) f.fail("location_m", f.missing("location_m", "[x, y, z] in the body frame (m)"));
+  s.location_m = f.vec3("location_m", s.location_m, any_number("m"));
+  s.radius_m = f.number("radius_m", s.radius_m, positive("m"));
+  f.finish();
+  return s;
+}
+
+std::vector<ContactSphereSpec> read_spheres(Fields& contact) {
+  std::vector<ContactSphereSpec> spheres;
+  for (Fields& f : contact.section_list("spheres")) {
+    spheres.push_back(read_sphere(f));
+    auto same_name = [&](const ContactSphereSpec& s) { return s.name == spheres.back().name; };
+    if (std::count_if(spheres.begin(), spheres.end(), same_name) > 1)
+      f.fail("name", fmt::format("another contact sphere is already named \"{}\"", spheres.back().name));
+  }
+  return spheres;
+}
+
+ContactSection read_contact(Fields f) {
+  ContactSection c;
+  c.spheres = read_spheres(f);
+  c.stiffness = f.number("stiffness", c.stiffness, positive("N/m^2"));
+  c.dissipation = f.number("dissipation", c.dissipation, non_negative("s/m"));
+  c.static_friction = f.number("static_friction", c.static_friction, non_negative());
+  c.dynamic_friction = f.number("dynamic_friction", c.dynamic_friction, non_negative());
+  c.viscous_friction = f.number("viscous_friction", c.viscous_friction, non_negative("s/m"));
+  c.transition_velocity = f.number("transition_velocity", c.transition_velocity, positive("m/s"));
+  // Simbody's contact materials require dynamic friction <= static friction.
+  if (c.dynamic_friction > c.static_friction)
+    f.fail(f.has("dynamic_friction") ? "dynamic_friction" : "static_friction",
+           fmt::format("dynamic friction ({}) must not exceed static friction ({})", c.dynamic_friction, c.static_friction));
+  f.finish();
+  return c;
+}
+
+BushingSpec read_bushing(Fields f, BushingSpec b) {
+  b.enabled = f.boolean("enabled", b.enabled);
+  b.rotational_stiffness_Nm_per_rad = f.vec3("rotational_stiffness_Nm_per_rad", b.rotational_stiffness_Nm_per_rad, non_negative("Nm/rad"));
+  b.rotational_damping_Nms_per_rad = f.vec3("rotational_damping_Nms_per_rad", b.rotational_damping_Nms_per_rad, non_negative("Nms/rad"));
+  b.translational_stiffness_N_per_m = f.vec3("translational_stiffness_N_per_m", b.translational_stiffness_N_per_m, non_negative("N/m"));
+  b.translational_damping_Ns_per_m = f.vec3("translational_damping_Ns_per_m", b.translational_damping_Ns_per_m, non_negative("Ns/m"));
+  f.finish();
+  return b;
+}
+
+LimitSpec read_limit(Fields f, LimitSpec l) {
+  l.enabled = f.boolean("enabled", l.enabled);
+  l.upper_limit_deg = f.number("upper_limit_deg", l.upper_limit_deg, any_number("deg"));
+  l.lower_limit_deg = f.number("lower_limit_deg", l.lower_limit_deg, any_number("deg"));
+  l.upper_stiffness_Nm_per_deg = f.number("upper_stiffness_Nm_per_deg", l.upper_stiffness_Nm_per_deg, non_negative("Nm/deg"));
+  l.lower_stiffness_Nm_per_deg = f.number("lower_stiffness_Nm_per_deg", l.lower_stiffness_Nm_per_deg, non_negative("Nm/deg"));
+  l.damping_Nms_per_deg = f.number("damping_Nms_per_deg", l.damping_Nms_per_deg, non_negative("Nms/deg"));
+  l.transition_deg = f.number("transition_deg", l.transition_deg, positive("deg"));
+  if (!(l.lower_limit_deg < l.upper_limit_deg))
+    f.fail(f.has("lower_limit_deg") ? "lower_limit_deg" : "upper_limit_deg",
+           fmt::format("lower limit ({} deg) must be below the upper limit ({} deg)", l.lower_limit_deg, l.upper_limit_deg));
+  f.finish();
+  return l;
+}
+
+}  // namespace
+
+ModelSection read_model_section(Fields f, const fs::path& spec_folder) {
+  ModelSection m;
+  m.file = f.required_text("file", "the path of an OpenSim model file (.osim)");
+  m.resolved_file = resolve_model_file(f, m.file, spec_folder);
+  m.posture = f.choice("posture", m.posture, kPostures);
+  // Degrees or metres by the coordinate's motion type, known only once the model is read.
+  m.posture_overrides = f.number_table("posture_overrides", any_number("deg or m"));
+  m.solve_equilibrium = f.boolean("solve_equilibrium", m.solve_equilibrium);
+  m.optimise_posture = f.boolean("optimise_posture", m.optimise_posture);
+  f.finish();
+  return m;
+}
+
+RigSection read_rig_section(Fields f) {
+  RigSection r;
+  r.platform = read_platform(f.section("platform"));
+  r.contact = read_contact(f.section("contact"));
+  Fields bushings = f.section("bushings");
+  r.knee_bushing = read_bushing(bushings.section("knee"), r.knee_bushing);
+  r.back_bushing = read_bushing(bushings.section("back"), r.back_bushing);
+  bushings.finish();
+  Fields limits = f.section("limits");
+  r.knee_limit = read_limit(limits.section("knee"), r.knee_limit);
+  r.lumbar_limit = read_limit(limits.section("lumbar"), r.lumbar_limit);
+  limits.finish();
+  f.finish();
+  return r;
+}
+
+MusclesSection read_muscles_section(Fields f) {
+  MusclesSection m;
+  std::vector<std::string> default_models;
+  for (MuscleModel model : m.models) default_models.emplace_back(to_string(model));
+  m.models.clear();
+  for (const std::string& name : f.choice_list("models", default_models, names_of(kMuscleModels)))
+    m.models.push_back(from_name(kMuscleModels, name));
+  m.tendon = enum_choice(f, "tendon", m.tendon, kTendonModes);
+  m.srs_gamma = f.number("srs_gamma", m.srs_gamma, positive());
+  m.srs_dissipation = f.number("srs_dissipation", m.srs_dissipation, non_negative("s/m"));
+  m.activation_dynamics = f.boolean("activation_dynamics", m.activation_dynamics);
+  f.finish();
+  return m;
+}
+
+CoactivationSection read_coactivation_section(Fields f) {
+  CoactivationSection c;
+  c.target_joint = f.choice("target_joint", c.target_joint, kTargetJoints);
+  c.levels_Nm_per_rad = f.axis("levels_Nm_per_rad", positive("Nm/rad")).value_or(std::vector<double>{});
+  c.include_base = f.boolean("include_base", c.include_base);
+  if (!c.include_base && c.levels_Nm_per_rad.empty())
+    f.fail("include_base", "no co-activation levels: give levels_Nm_per_rad, or set include_base = true");
+  // Below 1 the objective sum a_i^p is not convex and the optimum is not unique.
+  c.activation_exponent = f.number("activation_exponent", c.activation_exponent, at_least(1.0));
+  c.min_activation = f.optional_number("min_activation", in_zero_to_one());
+  c.stiffness_estimate = enum_choice(f, "stiffness_estimate", c.stiffness_estimate, kStiffnessEstimates);
+  c.reserve_actuators = f.boolean("reserve_actuators", c.reserve_actuators);
+  c.reserve_penalty = f.number("reserve_penalty", c.reserve_penalty, positive());
+  c.tolerance = f.number("tolerance", c.tolerance, positive());
+  c.max_iterations = f.integer("max_iterations", c.max_iterations, 1);
+  f.finish();
+  return c;
+}
+
+PerturbationSection read_perturbation_section(Fields f) {
+  PerturbationSection p;
+  auto displacements = f.axis("displacements_m", any_number("m"));
+  if (!displacements) f.fail("displacements_m", f.missing("displacements_m", "the platform displacements (m), as a list or as {start, stop, step}"));
+  p.displacements_m = *displacements;
+  p.duration_s = f.number("duration_s", p.duration_s, positive("s"));
+  p.profile = f.choice("profile", p.profile, kPerturbationProfiles);
+  f.finish();
+  return p;
+}
+
+SimulationSection read_simulation_section(Fields f) {
+  SimulationSection s;
+  s.t_end_s = f.number("t_end_s", s.t_end_s, positive("s"));
+  s.integrator = f.choice("integrator", s.integrator, kIntegrators);
+  s.accuracy = f.number("accuracy", s.accuracy, inside_zero_to_one());
+  s.max_step_s = f.number("max_step_s", s.max_step_s, positive("s"));
+  if (s.max_step_s > s.t_end_s)
+    f.fail(f.has("max_step_s") ? "max_step_s" : "t_end_s",
+           fmt::format("the maximum step ({} s) must not exceed t_end_s ({} s)", s.max_step_s, s.t_end_s));
+  s.output_rate_Hz = f.number("output_rate_Hz", s.output_rate_Hz, positive("Hz"));
+  s.wall_clock_limit_s = f.number("wall_clock_limit_s", s.wall_clock_limit_s, positive("s"));
+  f.finish();
+  return s;
+}
+
+OutputSection read_output_section(Fields f) {
+  OutputSection o;
+  o.trajectories = f.boolean("trajectories", o.trajectories);
+  o.muscle_forces = f.boolean("muscle_forces", o.muscle_forces);
+  if (o.muscle_forces && !o.trajectories) f.fail("muscle_forces", "muscle forces are kept in the trajectories: set trajectories = true too");
+  f.finish();
+  return o;
+}
+
+}  // namespace stancesweep::spec

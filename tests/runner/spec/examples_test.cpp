@@ -1,0 +1,53 @@
+// The bundled examples read as the studies they describe. The bundled model
+// (models/gait2354.osim) is the lead's to provide, so the model file is
+// overridden with the reference gait2354 the bundled one is made from.
+#include <gtest/gtest.h>
+
+#include "runner/plan/plan.h"
+#include "runner/spec/spec_reader.h"
+#include "tests/runner/spec/spec_texts.h"
+
+namespace stancesweep::spec {
+namespace {
+
+SweepSpec read_example(const std::string& name) {
+  return read_spec_file(test::source_path("examples/" + name), {"model.file=" + test::reference_model_file()});
+}
+
+TEST(Examples, QuickIsBothModelsBasePlusTwoLevelsFiveDisplacements) {
+  SweepSpec spec = read_example("quick.toml");
+  EXPECT_EQ(spec.muscles.models, (std::vector<MuscleModel>{MuscleModel::Hill, MuscleModel::Srs}));
+  EXPECT_TRUE(spec.coactivation.include_base);
+  EXPECT_EQ(spec.coactivation.levels_Nm_per_rad.size(), 2u);
+  EXPECT_EQ(spec.perturbation.displacements_m.size(), 5u);
+  plan::Plan p = plan::make_plan(spec);
+  EXPECT_EQ(p.levels.size(), 3u);
+  EXPECT_EQ(p.configs.size(), 6u);
+  EXPECT_EQ(p.tasks.size(), 30u);
+}
+
+TEST(Examples, ThesisIsTheProtocolOfMethodSections5To7) {
+  SweepSpec spec = read_example("thesis.toml");
+  std::vector<double> levels;
+  for (double k = 150; k <= 900; k += 50) levels.push_back(k);  // exact: multiples of 50 are exact doubles
+  EXPECT_EQ(spec.coactivation.levels_Nm_per_rad, levels);
+  EXPECT_TRUE(spec.coactivation.include_base);
+  ASSERT_EQ(spec.perturbation.displacements_m.size(), 21u);
+  EXPECT_EQ(spec.perturbation.displacements_m.front(), -0.5);
+  EXPECT_EQ(spec.perturbation.displacements_m[11], 0.05);  // exact: the typed decimal's double
+  EXPECT_EQ(spec.simulation, SimulationSection{});          // the method's defaults: RK-Merson, 1e-9, 0.01 s, 2 s
+  plan::Plan p = plan::make_plan(spec);
+  EXPECT_EQ(p.levels.size(), 17u);
+  EXPECT_EQ(p.configs.size(), 34u);
+  EXPECT_EQ(p.tasks.size(), 714u);
+}
+
+TEST(Examples, NameTheBundledModelRelativeToTheirFolder) {
+  for (const char* name : {"quick.toml", "thesis.toml"}) {
+    std::string text = test::read_text(test::source_path(std::string("examples/") + name));
+    EXPECT_NE(text.find("file = \"../models/gait2354.osim\""), std::string::npos) << name;
+  }
+}
+
+}  // namespace
+}  // namespace stancesweep::spec
