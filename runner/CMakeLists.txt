@@ -7,9 +7,9 @@ add_library(ss_spec STATIC spec/sweep_spec.cpp spec/axis.cpp spec/did_you_mean.c
             plan/plan.cpp)
 target_link_libraries(ss_spec PUBLIC ss_model stancesweep_flags tomlplusplus::tomlplusplus PRIVATE fmt::fmt PkgConfig::LIBCRYPTO)
 
-add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/model_info.cpp cli/validate.cpp)
+add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/json_inputs.cpp cli/model_info.cpp cli/validate.cpp)
 
-target_link_libraries(ss_cli PUBLIC ss_spec)
+target_link_libraries(ss_cli PUBLIC ss_spec ss_path)
 target_link_libraries(ss_cli PUBLIC ss_model stancesweep_flags CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE stancesweep_simbody PkgConfig::IPOPT TBB::tbb stancesweep_hdf5)
 

@@ -47,7 +47,7 @@ std::string spatial_transform_problem(const std::array<TransformAxis, 6>& axes) 
   return {};
 }
 
-std::string thelen_problem(const ThelenParameters& p) {
+PropertyProblem thelen_problem(const ThelenParameters& p) {
   struct Positive {
     const char* name;
     double value;
@@ -64,19 +64,22 @@ std::string thelen_problem(const ThelenParameters& p) {
                                 {"KshapePassive", p.KshapePassive},
                                 {"Af", p.Af}};
   for (const Positive& v : positives)
-    if (!(v.value > 0.0)) return fmt::format("{} must be positive, found {}", v.name, v.value);
-  if (!(p.Flen > 1.0)) return fmt::format("Flen must exceed 1, found {}", p.Flen);
+    if (!(v.value > 0.0)) return {v.name, fmt::format("{} must be positive, found {}", v.name, v.value)};
+  if (!(p.Flen > 1.0)) return {"Flen", fmt::format("Flen must exceed 1, found {}", p.Flen)};
   if (p.pennation_angle_at_optimal < 0.0 || p.pennation_angle_at_optimal >= M_PI / 2)
-    return fmt::format("pennation_angle_at_optimal must lie in [0, pi/2), found {}", p.pennation_angle_at_optimal);
+    return {"pennation_angle_at_optimal",
+            fmt::format("pennation_angle_at_optimal must lie in [0, pi/2), found {}", p.pennation_angle_at_optimal)};
   if (!(p.maximum_pennation_angle > p.pennation_angle_at_optimal) || p.maximum_pennation_angle >= M_PI / 2 + 1e-12)
-    return fmt::format("maximum_pennation_angle must lie in (pennation_angle_at_optimal, pi/2], found {}",
-                       p.maximum_pennation_angle);
+    return {"maximum_pennation_angle",
+            fmt::format("maximum_pennation_angle must lie in (pennation_angle_at_optimal, pi/2], found {}",
+                        p.maximum_pennation_angle)};
   // OpenSim 4's Thelen2003Muscle refuses less than 0.01: its compliant tendon
   // state divides by the activation.
   if (p.minimum_activation < 0.01 || p.minimum_activation >= 1.0)
-    return fmt::format("minimum_activation must lie in [0.01, 1), found {}", p.minimum_activation);
+    return {"minimum_activation", fmt::format("minimum_activation must lie in [0.01, 1), found {}", p.minimum_activation)};
   if (!(p.fv_linear_extrap_threshold > 1.0 / p.Flen) || p.fv_linear_extrap_threshold > 1.0)
-    return fmt::format("fv_linear_extrap_threshold must lie in (1/Flen, 1], found {}", p.fv_linear_extrap_threshold);
+    return {"fv_linear_extrap_threshold",
+            fmt::format("fv_linear_extrap_threshold must lie in (1/Flen, 1], found {}", p.fv_linear_extrap_threshold)};
   return {};
 }
 

@@ -15,7 +15,13 @@ std::string inertia_problem(const std::array<double, 6>& inertia);
 // The used rotation axes, and the used translation axes, must be independent.
 std::string spatial_transform_problem(const std::array<TransformAxis, 6>& axes);
 
-std::string thelen_problem(const ThelenParameters& p);
+// The first invalid Thelen2003Muscle property: its element name and what is wrong
+// (both empty when every property is valid).
+struct PropertyProblem {
+  std::string property;
+  std::string problem;
+};
+PropertyProblem thelen_problem(const ThelenParameters& p);
 
 // Joints must form a tree rooted at ground in which every body has exactly one
 // joint moving it.

@@ -752,7 +752,10 @@ void Reader::read_muscle(const XMLElement* m) {
     if (const XMLElement* el = child(m, field.tag)) *field.value = number(el);
   p.ignore_tendon_compliance = bool_or(m, "ignore_tendon_compliance", false);
   p.ignore_activation_dynamics = bool_or(m, "ignore_activation_dynamics", false);
-  if (std::string why = thelen_problem(p); !why.empty()) fail(m, why);
+  if (PropertyProblem bad = thelen_problem(p); !bad.problem.empty()) {
+    const XMLElement* el = child(m, bad.property.c_str());
+    fail(el ? el : m, bad.problem);
+  }
 
   int index = int(model_.muscles.size());
   model_.muscles.push_back(std::move(muscle));

@@ -12,6 +12,8 @@ namespace stancesweep::rig {
 struct PlatformSection {
   double size_m = 1.0;        // side of the square plate (reported, not a contact limit)
   double thickness_m = 0.02;
+
+  bool operator==(const PlatformSection&) const = default;
 };
 
 // One contact sphere fixed to a body. [[rig.contact.spheres]]
@@ -20,6 +22,8 @@ struct ContactSphereSpec {
   std::string body;
   std::array<double, 3> location_m{};  // in the body frame
   double radius_m = 0.02;
+
+  bool operator==(const ContactSphereSpec&) const = default;
 };
 
 // [rig.contact]: Hunt-Crossley with friction; OpenSim's HuntCrossleyForce parameters.
@@ -34,6 +38,8 @@ struct ContactSection {
   double dynamic_friction = 0.9;
   double viscous_friction = 0.6;           // s/m
   double transition_velocity = 0.1;        // m/s
+
+  bool operator==(const ContactSection&) const = default;
 };
 
 // [rig.bushings.knee], [rig.bushings.back]. Neutral at the initial posture, so a
@@ -44,6 +50,8 @@ struct BushingSpec {
   std::array<double, 3> rotational_damping_Nms_per_rad{};
   std::array<double, 3> translational_stiffness_N_per_m{};
   std::array<double, 3> translational_damping_Ns_per_m{};
+
+  bool operator==(const BushingSpec&) const = default;
 };
 
 // [rig.limits.knee], [rig.limits.lumbar]: OpenSim CoordinateLimitForce semantics.
@@ -55,6 +63,8 @@ struct LimitSpec {
   double lower_stiffness_Nm_per_deg = 20.0;
   double damping_Nms_per_deg = 0.25;
   double transition_deg = 10.0;
+
+  bool operator==(const LimitSpec&) const = default;
 };
 
 struct RigSection {
@@ -64,6 +74,8 @@ struct RigSection {
   BushingSpec back_bushing{true, {50, 50, 10}, {1, 1, 0}, {}, {}};
   LimitSpec knee_limit{true, -5.0, -120.0, 20.0, 10.0, 0.25, 10.0};
   LimitSpec lumbar_limit{true, 25.0, -35.0, 20.0, 20.0, 0.25, 10.0};
+
+  bool operator==(const RigSection&) const = default;
 };
 
 // Four spheres per foot on gait2354-style feet (bodies calcn_r/l and toes_r/l):

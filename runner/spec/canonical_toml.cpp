@@ -29,7 +29,8 @@ toml::table model_table(const ModelSection& m) {
 }
 
 toml::table contact_table(const ContactSection& c) {
-  toml::table t{{"stiffness", c.stiffness},
+  toml::table t{{"rest_on_plane", c.rest_on_plane},
+                {"stiffness", c.stiffness},
                 {"dissipation", c.dissipation},
                 {"static_friction", c.static_friction},
                 {"dynamic_friction", c.dynamic_friction},

@@ -76,7 +76,8 @@ std::vector<ContactSphereSpec> read_spheres(Fields& contact) {
 ContactSection read_contact(Fields f) {
   ContactSection c;
   c.spheres = read_spheres(f);
-  c.stiffness = f.number("stiffness", c.stiffness, positive("N/m^2"));
+  c.rest_on_plane = f.boolean("rest_on_plane", c.rest_on_plane);
+  c.stiffness = f.number("stiffness", c.stiffness, positive("Pa"));
   c.dissipation = f.number("dissipation", c.dissipation, non_negative("s/m"));
   c.static_friction = f.number("static_friction", c.static_friction, non_negative());
   c.dynamic_friction = f.number("dynamic_friction", c.dynamic_friction, non_negative());

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/rig/rig_settings.h"
+
 namespace stancesweep::spec {
 
 enum class MuscleModel { Hill, Srs };
@@ -42,72 +44,13 @@ struct ModelSection {
   bool operator==(const ModelSection&) const = default;
 };
 
-// [rig.platform]
-struct PlatformSection {
-  double size_m = 1.0;        // side of the square plate
-  double thickness_m = 0.02;
-
-  bool operator==(const PlatformSection&) const = default;
-};
-
-// One contact sphere fixed to a body. [[rig.contact.spheres]]
-struct ContactSphereSpec {
-  std::string name;
-  std::string body;
-  std::array<double, 3> location_m{};  // in the body frame
-  double radius_m = 0.02;
-
-  bool operator==(const ContactSphereSpec&) const = default;
-};
-
-// [rig.contact]: Hunt-Crossley with friction; defaults as OpenSim's ToyLandingModel.
-struct ContactSection {
-  std::vector<ContactSphereSpec> spheres;  // empty: the documented defaults for calcn_*/toes_* feet
-  double stiffness = 1.0e8;                // N/m^2 (Hertz plane-sphere stiffness, as OpenSim)
-  double dissipation = 0.5;                // s/m
-  double static_friction = 0.9;
-  double dynamic_friction = 0.9;
-  double viscous_friction = 0.6;           // s/m
-  double transition_velocity = 0.1;        // m/s
-
-  bool operator==(const ContactSection&) const = default;
-};
-
-// [rig.bushings.knee], [rig.bushings.back]. Neutral at the initial posture, so a
-// bushing adds stiffness and damping but no force at the start.
-struct BushingSpec {
-  bool enabled = true;
-  std::array<double, 3> rotational_stiffness_Nm_per_rad{};
-  std::array<double, 3> rotational_damping_Nms_per_rad{};
-  std::array<double, 3> translational_stiffness_N_per_m{};
-  std::array<double, 3> translational_damping_Ns_per_m{};
-
-  bool operator==(const BushingSpec&) const = default;
-};
-
-// [rig.limits.knee], [rig.limits.lumbar]: OpenSim CoordinateLimitForce semantics.
-struct LimitSpec {
-  bool enabled = true;
-  double upper_limit_deg = 0.0;
-  double lower_limit_deg = 0.0;
-  double upper_stiffness_Nm_per_deg = 20.0;
-  double lower_stiffness_Nm_per_deg = 20.0;
-  double damping_Nms_per_deg = 0.25;
-  double transition_deg = 10.0;
-
-  bool operator==(const LimitSpec&) const = default;
-};
-
-struct RigSection {
-  PlatformSection platform;
-  ContactSection contact;
-  BushingSpec knee_bushing{true, {10, 10, 10}, {0.5, 0.5, 0.5}, {}, {}};
-  BushingSpec back_bushing{true, {50, 50, 10}, {1, 1, 0}, {}, {}};
-  LimitSpec knee_limit{true, -5.0, -120.0, 20.0, 10.0, 0.25, 10.0};
-  LimitSpec lumbar_limit{true, 25.0, -35.0, 20.0, 20.0, 0.25, 10.0};
-
-  bool operator==(const RigSection&) const = default;
-};
+// [rig] and its subsections: the stance rig's own settings types (core/rig).
+using rig::BushingSpec;
+using rig::ContactSection;
+using rig::ContactSphereSpec;
+using rig::LimitSpec;
+using rig::PlatformSection;
+using rig::RigSection;
 
 // [muscles]
 struct MusclesSection {

@@ -1,0 +1,178 @@
+#include "core/path/geometry_path.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace stancesweep::path {
+
+using namespace SimTK;
+
+namespace {
+Vec3 to_vec3(const model::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+// Consecutive tangent points of one wrap are joined by an arc on its surface.
+bool is_arc(const PathVertex& a, const PathVertex& b) { return a.wrap >= 0 && a.wrap == b.wrap; }
+}  // namespace
+
+MusclePath::MusclePath(const multibody::ModelSystem& system, int muscle) : system_(system), muscle_(muscle) {
+  const model::Model& m = system.model();
+  const model::GeometryPath& path = m.muscles.at(muscle).path;
+  for (const model::PathPoint& p : path.points) {
+    CompiledPoint c;
+    c.kind = p.kind;
+    c.body = m.frame_body(p.frame);
+    c.mobod = system.mobod(c.body);
+    c.X_BF = system.frame_in_body(p.frame);
+    c.station = c.X_BF * to_vec3(p.location);
+    c.coordinate = p.coordinate;
+    c.range_min = p.range_min;
+    c.range_max = p.range_max;
+    if (p.kind == model::PathPoint::Kind::Moving)
+      for (int k = 0; k < 3; ++k) {
+        int coord = p.moving_coordinate[k];
+        c.moving.push_back({model::ScalarFunction(p.moving[k]), coord});
+        if (coord >= 0 && std::find(c.driving.begin(), c.driving.end(), coord) == c.driving.end()) c.driving.push_back(coord);
+      }
+    points_.push_back(std::move(c));
+  }
+  for (const model::PathWrap& w : path.wraps) {
+    const model::WrapObject& obj = m.bodies.at(w.body).wrap_objects.at(w.wrap_object);
+    wraps_.push_back({w.body, system.mobod(w.body), wrap_frame_in_body(obj)});
+  }
+}
+
+bool MusclePath::is_active(const State& state, const CompiledPoint& p) const {
+  if (p.kind != model::PathPoint::Kind::Conditional) return true;
+  double q = system_.q(state, p.coordinate);
+  return q >= p.range_min && q <= p.range_max;  // OpenSim's ConditionalPathPoint::isActive
+}
+
+Vec3 MusclePath::station_of(const State& state, const CompiledPoint& p) const {
+  if (p.kind != model::PathPoint::Kind::Moving) return p.station;
+  Vec3 location;
+  for (int k = 0; k < 3; ++k) {
+    const MovingAxis& axis = p.moving[k];
+    location[k] = axis.function.value(axis.coordinate >= 0 ? system_.q(state, axis.coordinate) : 0.0);
+  }
+  return p.X_BF * location;
+}
+
+Vec3 MusclePath::station_derivative(const State& state, const CompiledPoint& p, int coordinate) const {
+  Vec3 d_location(0);
+  for (int k = 0; k < 3; ++k)
+    if (p.moving[k].coordinate == coordinate) d_location[k] = p.moving[k].function.evaluate(system_.q(state, coordinate)).df;
+  return p.X_BF.R() * d_location;
+}
+
+WrappedPath MusclePath::geometry(const State& state) const {
+  std::vector<PathVertex> active;
+  active.reserve(points_.size());
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const CompiledPoint& p = points_[i];
+    if (!is_active(state, p)) continue;
+    Vec3 station = station_of(state, p);
+    const MobilizedBody& mb = system_.matter().getMobilizedBody(p.mobod);
+    active.push_back({mb.getBodyTransform(state) * station, p.body, station, -1, int(i)});
+  }
+  if (wraps_.empty()) {
+    WrappedPath g;
+    g.vertices = std::move(active);
+    for (std::size_t i = 0; i + 1 < g.vertices.size(); ++i) g.length_m += (g.vertices[i + 1].p_G - g.vertices[i].p_G).norm();
+    return g;
+  }
+  std::vector<WrapPose> poses;
+  poses.reserve(wraps_.size());
+  for (const CompiledWrap& w : wraps_)
+    poses.push_back({system_.matter().getMobilizedBody(w.mobod).getBodyTransform(state) * w.X_BW});
+  const model::Model& m = system_.model();
+  return apply_wraps(active, m, m.muscles[muscle_].path, poses);
+}
+
+bool MusclePath::fixed_to_its_body(const PathVertex& v) const {
+  return v.source_point < 0 || points_[v.source_point].kind != model::PathPoint::Kind::Moving;
+}
+
+std::vector<Vec3> MusclePath::segment_directions(const WrappedPath& g) const {
+  std::vector<Vec3> e(g.vertices.empty() ? 0 : g.vertices.size() - 1, Vec3(0));
+  for (std::size_t i = 0; i + 1 < g.vertices.size(); ++i) {
+    const PathVertex& a = g.vertices[i];
+    const PathVertex& b = g.vertices[i + 1];
+    if (is_arc(a, b)) continue;
+    // Two points fixed to one body neither lengthen nor load the path (OpenSim
+    // skips them too: with its measured tangent points they would add a couple).
+    if (a.body == b.body && fixed_to_its_body(a) && fixed_to_its_body(b)) continue;
+    Vec3 d = g.vertices[i + 1].p_G - g.vertices[i].p_G;
+    double n = d.norm();
+    if (n > 0.0) e[i] = d / n;
+  }
+  return e;
+}
+
+Vec3 MusclePath::vertex_velocity(const State& state, const PathVertex& v) const {
+  const MobilizedBody& mb = system_.matter().getMobilizedBody(system_.mobod(v.body));
+  Vec3 velocity = mb.findStationVelocityInGround(state, v.p_B);
+  if (v.source_point < 0) return velocity;
+  // A moving point also slides on its body as its coordinates change.
+  const CompiledPoint& p = points_[v.source_point];
+  const Rotation& R_GB = mb.getBodyRotation(state);
+  for (int c : p.driving) velocity += R_GB * station_derivative(state, p, c) * system_.u(state, c);
+  return velocity;
+}
+
+double MusclePath::lengthening_speed(const State& state, const WrappedPath& g) const {
+  std::vector<Vec3> e = segment_directions(g);
+  double speed = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (e[i] == Vec3(0)) continue;
+    speed += ~e[i] * (vertex_velocity(state, g.vertices[i + 1]) - vertex_velocity(state, g.vertices[i]));
+  }
+  return speed;
+}
+
+void MusclePath::apply_tension(const State& state, const WrappedPath& g, double tension_N,
+                               Vector_<SpatialVec>& body_forces, Vector& mobility_forces) const {
+  std::vector<Vec3> e = segment_directions(g);
+  // Net force of the path on each vertex: pulled toward both neighbours.
+  std::vector<Vec3> force(g.vertices.size(), Vec3(0));
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    force[i] += tension_N * e[i];
+    force[i + 1] -= tension_N * e[i];
+  }
+  for (std::size_t i = 0; i < g.vertices.size(); ++i) {
+    const PathVertex& v = g.vertices[i];
+    const MobilizedBody& mb = system_.matter().getMobilizedBody(system_.mobod(v.body));
+    mb.applyForceToBodyPoint(state, v.p_B, force[i], body_forces);
+    if (v.source_point < 0) continue;
+    // Generalized force on a moving point's own coordinates: F . R_GB d(station)/dq.
+    const CompiledPoint& p = points_[v.source_point];
+    const Rotation& R_GB = mb.getBodyRotation(state);
+    for (int c : p.driving) mobility_forces[system_.u_index(state, c)] += ~force[i] * (R_GB * station_derivative(state, p, c));
+  }
+}
+
+Vector MusclePath::moment_arms(const State& state, const WrappedPath& g) const {
+  Vector_<SpatialVec> body_forces(system_.matter().getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+  Vector mobility_forces(state.getNU(), 0.0);
+  apply_tension(state, g, 1.0, body_forces, mobility_forces);
+  Vector generalized;
+  system_.matter().multiplyBySystemJacobianTranspose(state, body_forces, generalized);
+  return generalized + mobility_forces;
+}
+
+bool MusclePath::near_conditional_switch(const State& state, double margin) const {
+  for (const CompiledPoint& p : points_) {
+    if (p.kind != model::PathPoint::Kind::Conditional) continue;
+    double q = system_.q(state, p.coordinate);
+    if (std::abs(q - p.range_min) <= margin || std::abs(q - p.range_max) <= margin) return true;
+  }
+  return false;
+}
+
+std::vector<MusclePath> compile_paths(const multibody::ModelSystem& system) {
+  std::vector<MusclePath> paths;
+  paths.reserve(system.model().muscles.size());
+  for (std::size_t m = 0; m < system.model().muscles.size(); ++m) paths.emplace_back(system, int(m));
+  return paths;
+}
+
+}  // namespace stancesweep::path

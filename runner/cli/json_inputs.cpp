@@ -1,0 +1,72 @@
+#include "runner/cli/json_inputs.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/common/input_error.h"
+
+namespace stancesweep::cli {
+
+namespace {
+
+nlohmann::json read_json_object(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError({path, 0, ""}, "cannot open the file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann reports a byte offset; count lines up to it for the message.
+    std::ifstream again(path);
+    std::string text((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
+    int line = 1 + int(std::count(text.begin(), text.begin() + std::min(text.size(), std::size_t(e.byte)), '\n'));
+    throw InputError({path, line, ""}, fmt::format("malformed JSON: {}", e.what()));
+  }
+  if (!j.is_object()) throw InputError({path, 0, ""}, "expected a JSON object of name: number pairs");
+  return j;
+}
+
+double number_at(const nlohmann::json& value, const std::string& path, const std::string& key) {
+  if (!value.is_number()) throw InputError({path, 0, key}, fmt::format("expected a number, found {}", value.dump()));
+  return value.get<double>();
+}
+
+}  // namespace
+
+std::map<int, double> read_pose_file(const std::string& path, const model::Model& model) {
+  std::map<int, double> pose;
+  const nlohmann::json j = read_json_object(path);  // items() must not outlive the object
+  for (const auto& [name, value] : j.items()) {
+    auto c = model.find_coordinate(name);
+    if (!c) throw InputError({path, 0, name}, "not a coordinate of the model");
+    double v = number_at(value, path, name);
+    const model::Coordinate& coord = model.coordinates[*c];
+    if (coord.clamped && (v < coord.range_min || v > coord.range_max))
+      throw InputError({path, 0, name},
+                       fmt::format("{} lies outside the clamped range [{}, {}]", v, coord.range_min, coord.range_max));
+    pose[*c] = v;
+  }
+  return pose;
+}
+
+std::vector<double> read_activations_file(const std::string& path, const model::Model& model, double fallback) {
+  nlohmann::json j = read_json_object(path);
+  std::vector<double> a(model.muscles.size(), fallback);
+  auto checked = [&](const std::string& key, const nlohmann::json& value) {
+    double v = number_at(value, path, key);
+    if (v < 0.0 || v > 1.0) throw InputError({path, 0, key}, fmt::format("activation {} outside [0, 1]", v));
+    return v;
+  };
+  if (j.contains("*")) std::fill(a.begin(), a.end(), checked("*", j["*"]));
+  for (const auto& [name, value] : j.items()) {
+    if (name == "*") continue;
+    auto m = model.find_muscle(name);
+    if (!m) throw InputError({path, 0, name}, "not a muscle of the model");
+    a[*m] = checked(name, value);
+  }
+  return a;
+}
+
+}  // namespace stancesweep::cli

@@ -1,0 +1,1 @@
+ss_add_test(test_model_info_cli SOURCES model_info_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
