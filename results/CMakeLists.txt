@@ -1,1 +1,10 @@
 # The HDF5 results store: every byte of the store file is written here.
+add_library(ss_results STATIC
+  h5/error.cpp h5/handle.cpp h5/io.cpp
+  durable_file.cpp write_lock.cpp
+  table.cpp layout.cpp overall.cpp
+  store_file.cpp store_contents.cpp store_create.cpp store_load.cpp store_slabs.cpp
+  store.cpp store_build.cpp store_repair.cpp store_commit.cpp store_extend.cpp
+  query/select.cpp query/format.cpp)
+target_link_libraries(ss_results PUBLIC ss_common stancesweep_flags
+                      PRIVATE stancesweep_hdf5 fmt::fmt nlohmann_json::nlohmann_json)

@@ -8,6 +8,8 @@ add_library(ss_spec STATIC spec/sweep_spec.cpp spec/axis.cpp spec/did_you_mean.c
 target_link_libraries(ss_spec PUBLIC ss_model stancesweep_flags tomlplusplus::tomlplusplus PRIVATE fmt::fmt PkgConfig::LIBCRYPTO)
 
 add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/json_inputs.cpp cli/model_info.cpp cli/validate.cpp)
+target_sources(ss_cli PRIVATE cli/status.cpp cli/query.cpp)
+target_link_libraries(ss_cli PUBLIC ss_results)
 
 target_link_libraries(ss_cli PUBLIC ss_spec ss_path)
 target_link_libraries(ss_cli PUBLIC ss_model stancesweep_flags CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json

@@ -21,4 +21,5 @@ function(ss_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(results)
 add_subdirectory(runner)

@@ -8,3 +8,4 @@ add_custom_target(update-bundled-model
           ${PROJECT_SOURCE_DIR}/models/gait2354.osim
   DEPENDS bundle_model
   COMMENT "Regenerating models/gait2354.osim from the OpenSim reference model")
+add_subdirectory(bench)

@@ -41,10 +41,13 @@ MusclePath::MusclePath(const multibody::ModelSystem& system, int muscle) : syste
   }
 }
 
+// OpenSim's ConditionalPathPoint::isActive widens the range by this much.
+constexpr double kConditionalRangeSlack = 1e-5;
+
 bool MusclePath::is_active(const State& state, const CompiledPoint& p) const {
   if (p.kind != model::PathPoint::Kind::Conditional) return true;
   double q = system_.q(state, p.coordinate);
-  return q >= p.range_min && q <= p.range_max;  // OpenSim's ConditionalPathPoint::isActive
+  return q >= p.range_min - kConditionalRangeSlack && q <= p.range_max + kConditionalRangeSlack;
 }
 
 Vec3 MusclePath::station_of(const State& state, const CompiledPoint& p) const {
@@ -163,7 +166,9 @@ bool MusclePath::near_conditional_switch(const State& state, double margin) cons
   for (const CompiledPoint& p : points_) {
     if (p.kind != model::PathPoint::Kind::Conditional) continue;
     double q = system_.q(state, p.coordinate);
-    if (std::abs(q - p.range_min) <= margin || std::abs(q - p.range_max) <= margin) return true;
+    if (std::abs(q - (p.range_min - kConditionalRangeSlack)) <= margin ||
+        std::abs(q - (p.range_max + kConditionalRangeSlack)) <= margin)
+      return true;
   }
   return false;
 }

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
 
   cli::Action action;
   cli::add_model_info_command(app, action);
+  cli::add_status_command(app, action);
+  cli::add_query_command(app, action);
   cli::add_validate_command(app, action);
 
   try {

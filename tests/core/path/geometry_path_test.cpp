@@ -139,9 +139,10 @@ TEST_F(Gait2354Paths, PathPowerBalancesAppliedPowerIncludingMovingPoints) {
 }
 
 TEST_F(Gait2354Paths, ConditionalSwitchIsDetected) {
-  // grac_r-P2 is active for knee_angle_r in [-0.436332, 0.174533].
+  // grac_r-P2 is active for knee_angle_r in [-0.436332, 0.174533], widened by
+  // OpenSim's 1e-5 rad: the switch is at -0.436342.
   SimTK::State s = pose_state(0);
-  system_->set_q(s, *system_->model().find_coordinate("knee_angle_r"), -0.436332);
+  system_->set_q(s, *system_->model().find_coordinate("knee_angle_r"), -0.436342);
   system_->system().realize(s, SimTK::Stage::Position);
   EXPECT_TRUE(path("grac_r").near_conditional_switch(s, 1e-6));
   system_->set_q(s, *system_->model().find_coordinate("knee_angle_r"), -0.3);

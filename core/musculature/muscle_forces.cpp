@@ -1,0 +1,118 @@
+#include "core/musculature/muscle_forces.h"
+
+#include <stdexcept>
+
+namespace stancesweep::musculature {
+
+using namespace SimTK;
+
+namespace {
+using Springs = std::vector<muscle::SrsSpring>;
+
+void check_size(std::size_t given, int expected, const char* what) {
+  if (int(given) != expected)
+    throw std::invalid_argument(std::string("MuscleForces: ") + what + " needs one value per muscle");
+}
+}  // namespace
+
+MuscleForces::MuscleForces(const multibody::ModelSystem& system, MuscleForceSettings settings)
+    : system_(system),
+      settings_(settings),
+      paths_(path::compile_paths(system)),
+      subsystem_(const_cast<multibody::ModelSystem&>(system).forces().getMySubsystemIndex()) {}
+
+void MuscleForces::realizeTopology(State& state) const {
+  const int n = muscle_count();
+  Vector defaults(n);
+  for (int m = 0; m < n; ++m) defaults[m] = system_.model().muscles[m].thelen.default_activation;
+  // Inputs change only between simulations; changing them invalidates Dynamics.
+  activations_ = state.allocateDiscreteVariable(subsystem_, Stage::Dynamics, new Value<Vector>(defaults));
+  springs_ = state.allocateDiscreteVariable(subsystem_, Stage::Dynamics, new Value<Springs>(Springs(n)));
+  if (has_fiber_states()) {
+    Vector fibers(n);
+    for (int m = 0; m < n; ++m) fibers[m] = system_.model().muscles[m].thelen.default_fiber_length;
+    fibers_ = state.allocateZ(subsystem_, fibers);
+  }
+  if (has_activation_states()) activation_states_ = state.allocateZ(subsystem_, defaults);
+}
+
+void MuscleForces::set_activations(State& state, const std::vector<double>& activations) const {
+  check_size(activations.size(), muscle_count(), "set_activations");
+  Vector& a = Value<Vector>::updDowncast(state.updDiscreteVariable(subsystem_, activations_)).upd();
+  for (int m = 0; m < muscle_count(); ++m) a[m] = activations[m];
+  if (has_activation_states())
+    for (int m = 0; m < muscle_count(); ++m) state.updZ(subsystem_)[activation_states_ + m] = activations[m];
+}
+
+std::vector<double> MuscleForces::activations(const State& state) const {
+  std::vector<double> out;
+  for (int m = 0; m < muscle_count(); ++m)
+    out.push_back(has_activation_states() ? state.getZ(subsystem_)[activation_states_ + m] : held_activation(state, m));
+  return out;
+}
+
+double MuscleForces::held_activation(const State& state, int muscle) const {
+  return Value<Vector>::downcast(state.getDiscreteVariable(subsystem_, activations_)).get()[muscle];
+}
+
+void MuscleForces::set_fiber_lengths(State& state, const std::vector<double>& fiber_lengths_m) const {
+  if (!has_fiber_states()) throw std::logic_error("MuscleForces: only compliant Hill muscles have fibre states");
+  check_size(fiber_lengths_m.size(), muscle_count(), "set_fiber_lengths");
+  for (int m = 0; m < muscle_count(); ++m) state.updZ(subsystem_)[fibers_ + m] = fiber_lengths_m[m];
+}
+
+void MuscleForces::set_srs_springs(State& state, const std::vector<muscle::SrsSpring>& springs) const {
+  check_size(springs.size(), muscle_count(), "set_srs_springs");
+  Value<Springs>::updDowncast(state.updDiscreteVariable(subsystem_, springs_)).upd() = springs;
+}
+
+MuscleOutput MuscleForces::compute(const State& state, int m, const path::WrappedPath& g, double* fiber_rate,
+                                   double* activation_rate) const {
+  MuscleOutput out;
+  out.length_m = g.length_m;
+  out.lengthening_speed_m_per_s = paths_[m].lengthening_speed(state, g);
+  const model::Muscle& muscle = system_.model().muscles[m];
+  if (settings_.kind == MuscleKind::Srs) {
+    const muscle::SrsSpring& spring = Value<Springs>::downcast(state.getDiscreteVariable(subsystem_, springs_)).get()[m];
+    out.tension_N = muscle::srs_tension_N(spring, out.length_m, out.lengthening_speed_m_per_s);
+    return out;
+  }
+  const double a = has_activation_states() ? state.getZ(subsystem_)[activation_states_ + m] : held_activation(state, m);
+  if (activation_rate) *activation_rate = muscle::activation_rate_per_s(muscle.thelen, a, held_activation(state, m));
+  out.hill = has_fiber_states()
+                 ? muscle::compliant_tendon_state(muscle.thelen, a, out.length_m, out.lengthening_speed_m_per_s,
+                                                  state.getZ(subsystem_)[fibers_ + m])
+                 : muscle::rigid_tendon_state(muscle.thelen, a, out.length_m, out.lengthening_speed_m_per_s);
+  if (fiber_rate) *fiber_rate = out.hill.fiber_velocity_m_per_s;
+  out.tension_N = out.hill.tendon_force_N;
+  return out;
+}
+
+MuscleOutput MuscleForces::output(const State& state, int muscle) const {
+  return compute(state, muscle, paths_[muscle].geometry(state), nullptr, nullptr);
+}
+
+void MuscleForces::calcForce(const State& state, Vector_<SpatialVec>& body_forces, Vector_<Vec3>&,
+                             Vector& mobility_forces) const {
+  Vector* zdot = has_fiber_states() || has_activation_states() ? &state.updZDot(subsystem_) : nullptr;
+  for (int m = 0; m < muscle_count(); ++m) {
+    if (!system_.model().muscles[m].applies_force) {
+      if (has_fiber_states()) (*zdot)[fibers_ + m] = 0.0;
+      if (has_activation_states()) (*zdot)[activation_states_ + m] = 0.0;
+      continue;
+    }
+    const path::WrappedPath g = paths_[m].geometry(state);
+    double* fiber_rate = has_fiber_states() ? &(*zdot)[fibers_ + m] : nullptr;
+    double* activation_rate = has_activation_states() ? &(*zdot)[activation_states_ + m] : nullptr;
+    const MuscleOutput out = compute(state, m, g, fiber_rate, activation_rate);
+    paths_[m].apply_tension(state, g, out.tension_N, body_forces, mobility_forces);
+  }
+}
+
+const MuscleForces* add_muscles(multibody::ModelSystem& system, MuscleForceSettings settings) {
+  auto* muscles = new MuscleForces(system, settings);
+  Force::Custom(system.forces(), muscles);  // the force subsystem owns it
+  return muscles;
+}
+
+}  // namespace stancesweep::musculature

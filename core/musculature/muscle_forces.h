@@ -1,0 +1,82 @@
+#pragma once
+// The model's muscles as one Simbody force element: every muscle's tension
+// along its path, either Thelen 2003 Hill-type muscles (compliant tendon: fibre
+// length is a continuous state; or rigid tendon) or short-range-stiffness (SRS)
+// path springs (method.md 3).
+//
+// Per-simulation inputs live in the State, so one system serves every task:
+// activations (discrete variable, or continuous states when activation dynamics
+// are on), fibre lengths (continuous states), SRS springs (discrete variable).
+// The element itself holds nothing mutable once the topology is realized.
+#include <vector>
+
+#include "core/common/simbody.h"
+#include "core/muscle/srs.h"
+#include "core/muscle/thelen2003.h"
+#include "core/multibody/model_system.h"
+#include "core/path/geometry_path.h"
+
+namespace stancesweep::musculature {
+
+enum class MuscleKind { Hill, Srs };
+
+struct MuscleForceSettings {
+  MuscleKind kind = MuscleKind::Hill;
+  bool compliant_tendon = true;      // Hill only: false = rigid tendon
+  bool activation_dynamics = false;  // Hill only: false = activations held at their set values
+};
+
+// What one muscle does at a state (realized to Velocity).
+struct MuscleOutput {
+  double length_m = 0.0;
+  double lengthening_speed_m_per_s = 0.0;
+  double tension_N = 0.0;
+  muscle::ThelenState hill;  // Hill muscles only
+};
+
+class MuscleForces : public SimTK::Force::Custom::Implementation {
+ public:
+  MuscleForces(const multibody::ModelSystem& system, MuscleForceSettings settings);
+
+  const MuscleForceSettings& settings() const { return settings_; }
+  const std::vector<path::MusclePath>& paths() const { return paths_; }
+  int muscle_count() const { return int(paths_.size()); }
+
+  // Activations in model muscle order: the held activations, or with activation
+  // dynamics both the excitations and the initial activations.
+  void set_activations(SimTK::State& state, const std::vector<double>& activations) const;
+  std::vector<double> activations(const SimTK::State& state) const;
+  // Compliant Hill muscles: fibre lengths (m).
+  void set_fiber_lengths(SimTK::State& state, const std::vector<double>& fiber_lengths_m) const;
+  // SRS muscles: the springs (stiffness, resting length, dissipation).
+  void set_srs_springs(SimTK::State& state, const std::vector<muscle::SrsSpring>& springs) const;
+
+  MuscleOutput output(const SimTK::State& state, int muscle) const;
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>& particle_forces, SimTK::Vector& mobility_forces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
+  void realizeTopology(SimTK::State& state) const override;
+
+ private:
+  // Tension and, for states with derivatives, the fibre and activation rates.
+  MuscleOutput compute(const SimTK::State& state, int muscle, const path::WrappedPath& g, double* fiber_rate,
+                       double* activation_rate) const;
+  double held_activation(const SimTK::State& state, int muscle) const;
+  bool has_fiber_states() const { return settings_.kind == MuscleKind::Hill && settings_.compliant_tendon; }
+  bool has_activation_states() const { return settings_.kind == MuscleKind::Hill && settings_.activation_dynamics; }
+
+  const multibody::ModelSystem& system_;
+  MuscleForceSettings settings_;
+  std::vector<path::MusclePath> paths_;
+  SimTK::SubsystemIndex subsystem_;
+  // Assigned once while the topology is realized, before any simulation starts.
+  mutable SimTK::ZIndex fibers_, activation_states_;
+  mutable SimTK::DiscreteVariableIndex activations_, springs_;
+};
+
+// Adds the muscles to a ModelSystem whose topology is not realized yet; the
+// force subsystem owns the element, the returned pointer stays valid with it.
+const MuscleForces* add_muscles(multibody::ModelSystem& system, MuscleForceSettings settings);
+
+}  // namespace stancesweep::musculature

@@ -1,0 +1,60 @@
+#pragma once
+// The few HDF5 operations the store is built from. Every dataset is created
+// with its final size, contiguous, allocated early and filled at allocation,
+// so later writes touch raw data only (see schemas/results-layout.md).
+#include <hdf5.h>
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "results/h5/handle.h"
+
+namespace stancesweep::results::h5 {
+
+using Dims = std::vector<hsize_t>;
+
+// Fixed-length, NUL-padded UTF-8 strings of `bytes` bytes (at least 1).
+Handle string_type(std::size_t bytes);
+
+Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name);
+bool has_object(hid_t parent, const std::string& name);
+
+// Empty `dims` makes a scalar.
+Handle create_dataset(hid_t parent, const std::string& name, hid_t file_type, const Dims& dims, const void* fill_value);
+Handle open_dataset(hid_t parent, const std::string& name);
+
+Dims dataset_dims(hid_t dataset);
+H5T_class_t dataset_type_class(hid_t dataset);
+bool dataset_is_variable_string(hid_t dataset);
+std::size_t dataset_type_size(hid_t dataset);
+hsize_t dataset_storage_bytes(hid_t dataset);
+std::size_t element_count(const Dims& dims);
+
+void write_whole(hid_t dataset, hid_t memory_type, const void* data);
+void read_whole(hid_t dataset, hid_t memory_type, void* data);
+// 1-D datasets: one value per listed row, in the order given.
+void write_rows(hid_t dataset, hid_t memory_type, std::span<const hsize_t> rows, const void* data);
+// N-D datasets: the whole slab at `index` of the first dimension.
+void write_slab(hid_t dataset, hid_t memory_type, hsize_t index, const void* data);
+void read_slab(hid_t dataset, hid_t memory_type, hsize_t index, void* data);
+
+std::vector<char> pack_strings(std::span<const std::string> values, std::size_t width);
+std::vector<std::string> unpack_strings(const std::vector<char>& packed, std::size_t width);
+
+// Fixed-length string datasets of any width (the width is read from the file).
+std::vector<std::string> read_strings(hid_t dataset);
+void write_strings(hid_t dataset, std::span<const std::string> values);
+// A scalar dataset holding one text exactly as long as the text.
+void create_text_dataset(hid_t parent, const std::string& name, const std::string& text);
+
+void write_text_attribute(hid_t object, const std::string& name, const std::string& value);
+std::optional<std::string> read_text_attribute(hid_t object, const std::string& name);
+void write_int_attribute(hid_t object, const std::string& name, long long value);
+std::optional<long long> read_int_attribute(hid_t object, const std::string& name);
+
+}  // namespace stancesweep::results::h5

@@ -1,0 +1,98 @@
+#pragma once
+// The store's schema in one place: every table, column, dataset and attribute
+// the store writes. schemas/results-layout.md documents each of them and a
+// test checks that the document names every column listed here.
+#include <cstddef>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "core/simulate/trajectory.h"
+#include "results/table.h"
+
+namespace stancesweep::results::layout {
+
+// Root attributes that identify a store.
+inline constexpr const char* kFormatAttribute = "stancesweep_format";
+inline constexpr const char* kFormatName = "stancesweep-results";
+inline constexpr const char* kFormatVersionAttribute = "format_version";
+inline constexpr long long kFormatVersion = 1;
+inline constexpr const char* kToolVersionAttribute = "tool_version";
+inline constexpr const char* kCreatedAttribute = "created_utc";
+
+// /study: what the study is. Attributes on the group, long texts as datasets.
+inline constexpr const char* kStudyGroup = "study";
+inline constexpr const char* kSpecFileAttribute = "spec_file";
+inline constexpr const char* kSpecSha256Attribute = "spec_sha256";
+inline constexpr const char* kModelFileAttribute = "model_file";
+inline constexpr const char* kModelSha256Attribute = "model_sha256";
+inline constexpr const char* kSpecText = "spec_text";
+inline constexpr const char* kEffectiveToml = "effective_toml";
+inline constexpr const char* kOverrides = "overrides";
+inline constexpr const char* kUpdated = "updated_utc";  // rewritten by every commit (raw data)
+inline constexpr std::size_t kTimestampBytes = 32;
+
+// Row statuses, as stored.
+inline constexpr const char* kPending = "pending";
+inline constexpr const char* kDone = "done";
+inline constexpr const char* kFailed = "failed";
+
+// When a column is written: Plan at creation; Result in phase 1 of a commit;
+// Commit (status, commit_count) in phase 2; Derived (overall) after phase 2's
+// statuses, recomputed from the tasks table.
+enum class ColumnRole { Plan, Result, Commit, Derived };
+
+struct ColumnSpec {
+  std::string_view name;
+  ColumnKind kind;
+  ColumnRole role;
+  std::size_t string_bytes = 0;       // String columns: fixed width on disk
+  std::string_view string_fill = {};  // String columns: the value of a pending row
+};
+
+struct TableSpec {
+  std::string_view name;  // also the HDF5 group's name
+  std::span<const ColumnSpec> columns;
+  std::string_view row_key;  // the column whose value names a row
+};
+
+const TableSpec& configs();
+const TableSpec& levels();
+const TableSpec& tasks();
+const TableSpec& overall();
+// The four row tables, in creation order.
+std::span<const TableSpec* const> row_tables();
+
+const ColumnSpec& column_spec(const TableSpec& table, std::string_view column);
+std::vector<std::string> column_names(const TableSpec& table, ColumnRole role);
+// Cuts the table's string columns to their widths on disk, so memory holds
+// exactly what the file holds.
+void fit_strings(const TableSpec& spec, Table& table);
+// All columns (or one role's) filled as a pending row is filled on disk.
+Table make_table(const TableSpec& table, std::size_t rows);
+Table make_table(const TableSpec& table, std::size_t rows, ColumnRole role);
+
+// /activations: one row per level (same order as /levels), one column per muscle.
+inline constexpr const char* kActivationsGroup = "activations";
+inline constexpr const char* kLevelId = "level_id";
+inline constexpr const char* kMuscleNames = "muscle_names";
+inline constexpr const char* kActivation = "activation";
+inline constexpr const char* kTendonForce = "tendon_force";  // N, at the optimised posture
+
+// /trajectories: one slab per task (same order as /tasks), NaN beyond each
+// task's sample_count.
+inline constexpr const char* kTrajectoriesGroup = "trajectories";
+inline constexpr const char* kCoordinateNames = "coordinate_names";
+inline constexpr const char* kSampleCount = "sample_count";
+inline constexpr const char* kBosVertices = "bos_vertices";
+
+struct TrajectoryField {
+  std::string_view name;
+  std::vector<double> simulate::Trajectory::*values;
+  std::vector<std::size_t> per_sample;  // shape of one sample, e.g. {coordinates} or {vertices, 2}
+};
+
+// The floating-point trajectory datasets of a study (muscle_force only when recorded).
+std::vector<TrajectoryField> trajectory_fields(const simulate::TrajectoryLayout& layout);
+
+}  // namespace stancesweep::results::layout

@@ -1,0 +1,188 @@
+#include "results/store.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "results/store_impl.h"
+
+namespace stancesweep::results {
+
+Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Store::Store(Store&&) noexcept = default;
+Store& Store::operator=(Store&&) noexcept = default;
+Store::~Store() = default;
+
+Store Store::open(const std::string& path, Access access) {
+  return with_store_errors(path, [&] {
+    require_regular_file(path);
+    if (access == Access::ReadOnly) {
+      StoreFile file = StoreFile::open_read_only(path);
+      StoreContents contents = load_contents(file);
+      return Store(std::make_unique<Impl>(std::move(file), std::move(contents)));
+    }
+    return open_writable(path, WriteLock::acquire(path));
+  });
+}
+
+Store Store::open_writable(const std::string& path, WriteLock lock) {
+  StoreFile file = StoreFile::open_writable(path, std::move(lock));
+  StoreContents contents = load_contents(file);
+  repair(file, contents);
+  return Store(std::make_unique<Impl>(std::move(file), std::move(contents)));
+}
+
+Store Store::create(const std::string& path, const StudyDefinition& study) {
+  return with_store_errors(path, [&] {
+    std::error_code unreadable;
+    if (std::filesystem::exists(path, unreadable) || unreadable)
+      throw InputError({path, 0, {}}, "already exists; give a new file name (or use `stancesweep resume` to continue it)");
+    StoreContents contents = contents_for(study, path);
+    WriteLock lock = build_beside(path, Replace::No, estimated_file_bytes(contents),
+                                  [&](StoreFile& file) { write_structure(file, contents, utc_now()); });
+    return open_writable(path, std::move(lock));
+  });
+}
+
+const std::string& Store::path() const { return impl_->file.path(); }
+
+bool Store::writable() const { return impl_->file.writable(); }
+
+StudyDefinition Store::definition() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->contents.definition();
+}
+
+StoreMetadata Store::metadata() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->contents.metadata;
+}
+
+namespace {
+
+StageCounts count_statuses(const Table& table) {
+  StageCounts counts;
+  for (const std::string& status : table.strings("status")) {
+    ++counts.total;
+    if (status == layout::kDone) ++counts.done;
+    else if (status == layout::kFailed) ++counts.failed;
+    else ++counts.pending;
+  }
+  return counts;
+}
+
+template <typename Key>
+std::size_t row_for(const std::unordered_map<Key, std::size_t>& rows, const Key& id, std::string_view what) {
+  auto it = rows.find(id);
+  if (it == rows.end()) throw std::out_of_range(fmt::format("the store has no {} {}", what, id));
+  return it->second;
+}
+
+}  // namespace
+
+StageCounts Store::level_counts() const {
+  std::lock_guard lock(impl_->mutex);
+  return count_statuses(impl_->contents.levels);
+}
+
+StageCounts Store::task_counts() const {
+  std::lock_guard lock(impl_->mutex);
+  return count_statuses(impl_->contents.tasks);
+}
+
+LevelRecord Store::level(const std::string& level_id) const {
+  std::lock_guard lock(impl_->mutex);
+  return level_record(impl_->contents, row_for(impl_->contents.level_rows, level_id, "level"));
+}
+
+TaskRecord Store::task(std::int64_t task_id) const {
+  std::lock_guard lock(impl_->mutex);
+  return task_record(impl_->contents, row_for(impl_->contents.task_rows, task_id, "task"));
+}
+
+std::vector<LevelRecord> Store::levels() const {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<LevelRecord> records;
+  for (std::size_t row = 0; row < impl_->contents.levels.rows(); ++row) records.push_back(level_record(impl_->contents, row));
+  return records;
+}
+
+std::vector<TaskRecord> Store::tasks() const {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<TaskRecord> records;
+  for (std::size_t row = 0; row < impl_->contents.tasks.rows(); ++row) records.push_back(task_record(impl_->contents, row));
+  return records;
+}
+
+std::vector<OverallRecord> Store::overall() const {
+  std::lock_guard lock(impl_->mutex);
+  const Table& t = impl_->contents.overall;
+  std::vector<OverallRecord> records;
+  for (std::size_t row = 0; row < t.rows(); ++row)
+    records.push_back({t.strings("config_id")[row],
+                       {t.doubles("overall_stability")[row], t.doubles("overall_stability_forward")[row],
+                        t.doubles("overall_stability_backward")[row], t.doubles("overall_stability_normalized")[row]}});
+  return records;
+}
+
+simulate::Trajectory Store::trajectory(std::int64_t task_id) const {
+  std::lock_guard lock(impl_->mutex);
+  std::size_t row = row_for(impl_->contents.task_rows, task_id, "task");
+  if (!impl_->contents.keep_trajectories) return {};
+  return with_store_errors(path(), [&] { return read_trajectory(impl_->file, impl_->contents, row); });
+}
+
+std::vector<std::string> Store::table_names() {
+  return {"configs", "levels", "tasks", "overall", "activations", "tendon_forces"};
+}
+
+namespace {
+
+// level_id, then one column per muscle.
+Table matrix_table(const std::string& name, const StoreContents& c, const std::vector<double>& matrix) {
+  Table t(name);
+  const std::vector<std::string>& levels = c.levels.strings("level_id");
+  t.add_column("level_id", ColumnKind::String, 0).values = levels;
+  std::size_t muscles = c.muscle_names.size();
+  for (std::size_t m = 0; m < muscles; ++m) {
+    std::vector<double>& column = std::get<std::vector<double>>(t.add_column(c.muscle_names[m], ColumnKind::Float64, levels.size()).values);
+    for (std::size_t row = 0; row < levels.size(); ++row) column[row] = matrix[row * muscles + m];
+  }
+  return t;
+}
+
+}  // namespace
+
+Table Store::table(std::string_view name) const {
+  std::lock_guard lock(impl_->mutex);
+  const StoreContents& c = impl_->contents;
+  if (name == "configs") return c.configs;
+  if (name == "levels") return c.levels;
+  if (name == "tasks") return c.tasks;
+  if (name == "overall") return c.overall;
+  if (name == "activations") return matrix_table("activations", c, c.activations);
+  if (name == "tendon_forces") return matrix_table("tendon_forces", c, c.tendon_forces);
+  throw InputError({path(), 0, "table"}, fmt::format("no table '{}'; the tables are {}", name, join(table_names())));
+}
+
+std::vector<std::string> Store::health_problems() const {
+  std::lock_guard lock(impl_->mutex);
+  StoreContents copy = impl_->contents;
+  Repairs r = find_repairs(copy);
+  std::vector<std::string> problems;
+  if (!r.level_counts.empty() || !r.task_counts.empty())
+    problems.push_back(fmt::format("{} committed levels and {} committed tasks have commit_count 0 (a writer stopped "
+                                   "mid-commit); the next writer sets them to 1",
+                                   r.level_counts.size(), r.task_counts.size()));
+  if (!r.overall_rows.empty())
+    problems.push_back(fmt::format("{} rows of the overall table are out of date; the next writer recomputes them",
+                                   r.overall_rows.size()));
+  return problems;
+}
+
+void Store::close() {
+  if (!impl_) return;
+  std::lock_guard lock(impl_->mutex);
+  with_store_errors(path(), [&] { impl_->file.close(); });
+}
+
+}  // namespace stancesweep::results

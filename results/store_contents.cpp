@@ -1,0 +1,298 @@
+#include "results/store_contents.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/common/input_error.h"
+
+namespace stancesweep::results {
+
+const char* to_string(RowStatus status) {
+  switch (status) {
+    case RowStatus::Pending: return layout::kPending;
+    case RowStatus::Done: return layout::kDone;
+    case RowStatus::Failed: return layout::kFailed;
+  }
+  return "?";
+}
+
+RowStatus parse_status(const std::string& text) {
+  if (text == layout::kPending) return RowStatus::Pending;
+  if (text == layout::kDone) return RowStatus::Done;
+  if (text == layout::kFailed) return RowStatus::Failed;
+  throw std::invalid_argument(fmt::format("'{}' is not a status (pending, done or failed)", text));
+}
+
+namespace {
+
+template <typename Key>
+std::unordered_map<Key, std::size_t> unique_index(const std::vector<Key>& keys, const std::string& path, std::string_view what) {
+  std::unordered_map<Key, std::size_t> index;
+  for (std::size_t row = 0; row < keys.size(); ++row)
+    if (!index.emplace(keys[row], row).second) throw InputError({path, 0, {}}, fmt::format("{} {} appears twice", what, keys[row]));
+  return index;
+}
+
+std::size_t row_of(const std::unordered_map<std::string, std::size_t>& index, const std::string& id, const std::string& path,
+                   std::string_view what) {
+  auto it = index.find(id);
+  if (it == index.end()) throw InputError({path, 0, {}}, fmt::format("refers to {} '{}', which the store does not define", what, id));
+  return it->second;
+}
+
+// The overall stability integrates over a grid, so a configuration may hold
+// each displacement once.
+void require_distinct_displacements(const StoreContents& c, std::size_t config, const std::string& path) {
+  std::vector<double> grid;
+  for (std::size_t row : c.task_rows_of_config[config]) grid.push_back(c.tasks.doubles("displacement")[row]);
+  std::sort(grid.begin(), grid.end());
+  if (std::adjacent_find(grid.begin(), grid.end()) != grid.end())
+    throw InputError({path, 0, {}}, fmt::format("configuration {} has two tasks with the same displacement",
+                                         c.configs.strings("config_id")[config]));
+}
+
+}  // namespace
+
+void StoreContents::index_rows(const std::string& path) {
+  level_rows = unique_index(levels.strings("level_id"), path, "level");
+  config_rows = unique_index(configs.strings("config_id"), path, "configuration");
+  task_rows = unique_index(tasks.ints("task_id"), path, "task");
+  for (const std::string& level : configs.strings("level_id")) row_of(level_rows, level, path, "level");
+  task_rows_of_config.assign(configs.rows(), {});
+  const auto& task_configs = tasks.strings("config_id");
+  for (std::size_t row = 0; row < task_configs.size(); ++row)
+    task_rows_of_config[row_of(config_rows, task_configs[row], path, "configuration")].push_back(row);
+  for (std::size_t config = 0; config < task_rows_of_config.size(); ++config) require_distinct_displacements(*this, config, path);
+}
+
+RowStatus StoreContents::task_status(std::size_t row) const { return parse_status(tasks.strings("status")[row]); }
+RowStatus StoreContents::level_status(std::size_t row) const { return parse_status(levels.strings("status")[row]); }
+
+StudyDefinition StoreContents::definition() const {
+  StudyDefinition study;
+  study.provenance = provenance;
+  for (std::size_t r = 0; r < levels.rows(); ++r)
+    study.levels.push_back({levels.strings("level_id")[r], levels.ints("is_base")[r] != 0, levels.doubles("target_knee_stiffness")[r]});
+  for (std::size_t r = 0; r < configs.rows(); ++r)
+    study.configs.push_back({configs.strings("config_id")[r], configs.strings("muscle_model")[r], configs.strings("level_id")[r]});
+  for (std::size_t r = 0; r < tasks.rows(); ++r)
+    study.tasks.push_back({tasks.ints("task_id")[r], tasks.strings("config_id")[r], tasks.doubles("displacement")[r]});
+  study.muscle_names = muscle_names;
+  study.keep_trajectories = keep_trajectories;
+  study.trajectory_layout = trajectory_layout;
+  return study;
+}
+
+namespace {
+
+void require_fits(const std::string& value, const layout::TableSpec& table, std::string_view column, const std::string& path) {
+  const layout::ColumnSpec& spec = layout::column_spec(table, column);
+  if (value.empty() || value.size() > spec.string_bytes)
+    throw InputError({path, 0, fmt::format("{}.{}", table.name, column)},
+                     fmt::format("'{}' must be 1 to {} bytes long", value, spec.string_bytes));
+}
+
+void require_valid_layout(const StudyDefinition& study, const std::string& path) {
+  if (!study.keep_trajectories) return;
+  const auto& t = study.trajectory_layout;
+  if (t.max_samples < 1 || t.max_bos_vertices < 0)
+    throw InputError({path, 0, "trajectories"}, "keeping trajectories needs max_samples >= 1 and max_bos_vertices >= 0");
+}
+
+void fill_levels(Table& levels, const StudyDefinition& study, const std::string& path) {
+  for (std::size_t r = 0; r < study.levels.size(); ++r) {
+    const LevelDefinition& level = study.levels[r];
+    require_fits(level.level_id, layout::levels(), "level_id", path);
+    levels.strings("level_id")[r] = level.level_id;
+    levels.ints("is_base")[r] = level.is_base;
+    levels.doubles("target_knee_stiffness")[r] = level.target_knee_stiffness_Nm_per_rad;
+  }
+}
+
+void fill_configs(StoreContents& c, const StudyDefinition& study, const std::string& path) {
+  for (std::size_t r = 0; r < study.configs.size(); ++r) {
+    const ConfigDefinition& config = study.configs[r];
+    require_fits(config.config_id, layout::configs(), "config_id", path);
+    require_fits(config.muscle_model, layout::configs(), "muscle_model", path);
+    std::size_t level = row_of(c.level_rows, config.level_id, path, "level");
+    for (Table* t : {&c.configs, &c.overall}) {
+      t->strings("config_id")[r] = config.config_id;
+      t->strings("muscle_model")[r] = config.muscle_model;
+      t->strings("level_id")[r] = config.level_id;
+      t->doubles("target_knee_stiffness")[r] = c.levels.doubles("target_knee_stiffness")[level];
+    }
+    c.configs.ints("is_base")[r] = c.levels.ints("is_base")[level];
+  }
+}
+
+void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::string& path) {
+  for (std::size_t r = 0; r < study.tasks.size(); ++r) {
+    const TaskDefinition& task = study.tasks[r];
+    if (!std::isfinite(task.displacement_m))
+      throw InputError({path, 0, "tasks.displacement"}, fmt::format("task {}: the displacement must be finite", task.task_id));
+    std::size_t config = row_of(c.config_rows, task.config_id, path, "configuration");
+    c.tasks.ints("task_id")[r] = task.task_id;
+    c.tasks.doubles("displacement")[r] = task.displacement_m;
+    for (std::string_view column : {"config_id", "muscle_model", "level_id"})
+      c.tasks.strings(column)[r] = c.configs.strings(column)[config];
+    c.tasks.doubles("target_knee_stiffness")[r] = c.configs.doubles("target_knee_stiffness")[config];
+  }
+}
+
+}  // namespace
+
+StoreContents contents_for(const StudyDefinition& study, const std::string& path) {
+  require_valid_layout(study, path);
+  StoreContents c;
+  c.provenance = study.provenance;
+  c.metadata.format_version = layout::kFormatVersion;
+  c.metadata.tool_version = study.provenance.tool_version;
+  c.configs = layout::make_table(layout::configs(), study.configs.size());
+  c.levels = layout::make_table(layout::levels(), study.levels.size());
+  c.tasks = layout::make_table(layout::tasks(), study.tasks.size());
+  c.overall = layout::make_table(layout::overall(), study.configs.size());
+  fill_levels(c.levels, study, path);
+  c.level_rows = unique_index(c.levels.strings("level_id"), path, "level");
+  fill_configs(c, study, path);
+  c.config_rows = unique_index(c.configs.strings("config_id"), path, "configuration");
+  fill_tasks(c, study, path);
+  c.index_rows(path);
+  c.muscle_names = study.muscle_names;
+  unique_index(c.muscle_names, path, "muscle");
+  c.activations.assign(study.levels.size() * study.muscle_names.size(), kNotANumber);
+  c.tendon_forces = c.activations;
+  c.keep_trajectories = study.keep_trajectories;
+  if (c.keep_trajectories) c.trajectory_layout = study.trajectory_layout;
+  return c;
+}
+
+void put_level_result(Table& t, std::size_t row, const LevelResult& r) {
+  t.strings("opt_status")[row] = r.opt_status;
+  t.doubles("achieved_hip_stiffness")[row] = r.achieved_srs.hip_Nm_per_rad;
+  t.doubles("achieved_knee_stiffness")[row] = r.achieved_srs.knee_Nm_per_rad;
+  t.doubles("achieved_ankle_stiffness")[row] = r.achieved_srs.ankle_Nm_per_rad;
+  t.doubles("achieved_hip_stiffness_hill")[row] = r.achieved_hill.hip_Nm_per_rad;
+  t.doubles("achieved_knee_stiffness_hill")[row] = r.achieved_hill.knee_Nm_per_rad;
+  t.doubles("achieved_ankle_stiffness_hill")[row] = r.achieved_hill.ankle_Nm_per_rad;
+  t.doubles("max_activation")[row] = r.max_activation;
+  t.ints("iterations")[row] = r.iterations;
+  t.doubles("objective")[row] = r.objective;
+  t.doubles("max_constraint_violation")[row] = r.max_constraint_violation;
+  t.doubles("opt_wall_time")[row] = r.wall_time_s;
+  t.strings("error")[row] = r.error;
+}
+
+void put_task_result(Table& t, std::size_t row, const TaskResult& r) {
+  t.doubles("time_to_fall")[row] = r.time_to_fall_s;
+  t.doubles("stability_index")[row] = r.stability_index;
+  t.ints("fell")[row] = r.fell;
+  t.doubles("sim_wall_time")[row] = r.wall_time_s;
+  t.ints("integrator_steps")[row] = r.integrator_steps;
+  t.strings("error")[row] = r.error;
+}
+
+namespace {
+
+CommitState commit_state(const Table& t, std::size_t row) {
+  return {parse_status(t.strings("status")[row]), t.ints("commit_count")[row]};
+}
+
+std::vector<double> matrix_row(const std::vector<double>& matrix, std::size_t row, std::size_t columns) {
+  auto start = matrix.begin() + static_cast<std::ptrdiff_t>(row * columns);
+  return {start, start + static_cast<std::ptrdiff_t>(columns)};
+}
+
+}  // namespace
+
+LevelRecord level_record(const StoreContents& c, std::size_t row) {
+  const Table& t = c.levels;
+  LevelRecord record;
+  record.definition = {t.strings("level_id")[row], t.ints("is_base")[row] != 0, t.doubles("target_knee_stiffness")[row]};
+  record.state = commit_state(t, row);
+  LevelResult& r = record.result;
+  r.level_id = record.definition.level_id;
+  r.ok = record.state.status == RowStatus::Done;
+  r.opt_status = t.strings("opt_status")[row];
+  r.error = t.strings("error")[row];
+  r.iterations = t.ints("iterations")[row];
+  r.objective = t.doubles("objective")[row];
+  r.max_constraint_violation = t.doubles("max_constraint_violation")[row];
+  r.max_activation = t.doubles("max_activation")[row];
+  r.achieved_srs = {t.doubles("achieved_hip_stiffness")[row], t.doubles("achieved_knee_stiffness")[row],
+                    t.doubles("achieved_ankle_stiffness")[row]};
+  r.achieved_hill = {t.doubles("achieved_hip_stiffness_hill")[row], t.doubles("achieved_knee_stiffness_hill")[row],
+                     t.doubles("achieved_ankle_stiffness_hill")[row]};
+  r.activations = matrix_row(c.activations, row, c.muscle_names.size());
+  r.tendon_forces_N = matrix_row(c.tendon_forces, row, c.muscle_names.size());
+  r.wall_time_s = t.doubles("opt_wall_time")[row];
+  return record;
+}
+
+TaskRecord task_record(const StoreContents& c, std::size_t row) {
+  const Table& t = c.tasks;
+  TaskRecord record;
+  record.definition = {t.ints("task_id")[row], t.strings("config_id")[row], t.doubles("displacement")[row]};
+  record.state = commit_state(t, row);
+  TaskResult& r = record.result;
+  r.task_id = record.definition.task_id;
+  r.ok = record.state.status == RowStatus::Done;
+  r.error = t.strings("error")[row];
+  r.time_to_fall_s = t.doubles("time_to_fall")[row];
+  r.stability_index = t.doubles("stability_index")[row];
+  r.fell = t.ints("fell")[row] != 0;
+  r.wall_time_s = t.doubles("sim_wall_time")[row];
+  r.integrator_steps = t.ints("integrator_steps")[row];
+  return record;
+}
+
+namespace {
+
+OverallStability overall_of(const StoreContents& c, std::size_t config_row) {
+  std::vector<std::size_t> rows = c.task_rows_of_config[config_row];
+  if (rows.empty()) return {};
+  for (std::size_t row : rows)
+    if (c.task_status(row) != RowStatus::Done) return {};
+  const auto& displacement = c.tasks.doubles("displacement");
+  const auto& index = c.tasks.doubles("stability_index");
+  std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) { return displacement[a] < displacement[b]; });
+  std::vector<double> d, s;
+  for (std::size_t row : rows) {
+    d.push_back(displacement[row]);
+    s.push_back(index[row]);
+  }
+  return overall_stability(d, s);
+}
+
+// Assigns and reports whether the stored bits changed (NaN equals NaN).
+bool assign_bits(double& stored, double value) {
+  bool changed = std::bit_cast<std::uint64_t>(stored) != std::bit_cast<std::uint64_t>(value);
+  stored = value;
+  return changed;
+}
+
+}  // namespace
+
+std::vector<std::size_t> refresh_overall(StoreContents& c, const std::vector<std::size_t>& config_rows) {
+  std::vector<std::size_t> changed;
+  for (std::size_t row : config_rows) {
+    OverallStability o = overall_of(c, row);
+    bool differs = assign_bits(c.overall.doubles("overall_stability")[row], o.area_m);
+    differs |= assign_bits(c.overall.doubles("overall_stability_forward")[row], o.forward_m);
+    differs |= assign_bits(c.overall.doubles("overall_stability_backward")[row], o.backward_m);
+    differs |= assign_bits(c.overall.doubles("overall_stability_normalized")[row], o.normalized);
+    if (differs) changed.push_back(row);
+  }
+  return changed;
+}
+
+std::vector<std::size_t> all_rows(std::size_t count) {
+  std::vector<std::size_t> rows(count);
+  for (std::size_t i = 0; i < count; ++i) rows[i] = i;
+  return rows;
+}
+
+}  // namespace stancesweep::results

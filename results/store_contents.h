@@ -1,0 +1,54 @@
+#pragma once
+// The in-memory mirror of a store (everything but the trajectories), and how
+// typed rows map onto table columns. Internal to results/.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "results/layout.h"
+#include "results/store_types.h"
+#include "results/table.h"
+
+namespace stancesweep::results {
+
+struct StoreContents {
+  Provenance provenance;
+  StoreMetadata metadata;
+  Table configs, levels, tasks, overall;
+  std::vector<std::string> muscle_names;
+  std::vector<double> activations;    // levels x muscles, row-major
+  std::vector<double> tendon_forces;  // levels x muscles, row-major
+  bool keep_trajectories = false;
+  simulate::TrajectoryLayout trajectory_layout;
+
+  std::unordered_map<std::int64_t, std::size_t> task_rows;
+  std::unordered_map<std::string, std::size_t> level_rows, config_rows;
+  std::vector<std::vector<std::size_t>> task_rows_of_config;  // by config row
+
+  // Builds the row indexes; InputError (naming `path`) on a duplicate id or a
+  // configuration or task naming something that does not exist.
+  void index_rows(const std::string& path);
+  StudyDefinition definition() const;
+  RowStatus task_status(std::size_t row) const;
+  RowStatus level_status(std::size_t row) const;
+};
+
+// A fresh store's contents: the plan filled in, every result pending.
+StoreContents contents_for(const StudyDefinition& study, const std::string& path);
+
+RowStatus parse_status(const std::string& text);  // std::invalid_argument if unknown
+
+// Typed rows <-> table rows.
+void put_level_result(Table& results, std::size_t row, const LevelResult& result);
+void put_task_result(Table& results, std::size_t row, const TaskResult& result);
+LevelRecord level_record(const StoreContents& contents, std::size_t row);
+TaskRecord task_record(const StoreContents& contents, std::size_t row);
+
+// Recomputes the overall rows of the listed configurations from the tasks
+// table; returns the rows whose stored values changed (bitwise).
+std::vector<std::size_t> refresh_overall(StoreContents& contents, const std::vector<std::size_t>& config_rows);
+std::vector<std::size_t> all_rows(std::size_t count);
+
+}  // namespace stancesweep::results

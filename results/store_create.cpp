@@ -1,0 +1,156 @@
+// A new store's structure: every group, dataset and attribute at its final size.
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstring>
+
+#include "results/h5/io.h"
+#include "results/store_io.h"
+
+namespace stancesweep::results {
+
+std::string utc_now() {
+  auto now = std::chrono::system_clock::now();
+  auto milliseconds = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  return fmt::format("{:%Y-%m-%dT%H:%M:%S}.{:03d}Z", std::chrono::floor<std::chrono::seconds>(now), milliseconds);
+}
+
+namespace {
+
+constexpr std::uint64_t kMetadataAllowanceBytes = 1 << 20;
+
+h5::Handle file_type(ColumnKind kind, std::size_t string_bytes) {
+  switch (kind) {
+    case ColumnKind::Float64: return h5::own_datatype(H5Tcopy(H5T_IEEE_F64LE), "copying a type");
+    case ColumnKind::Int64: return h5::own_datatype(H5Tcopy(H5T_STD_I64LE), "copying a type");
+    case ColumnKind::Bool: return h5::own_datatype(H5Tcopy(H5T_STD_U8LE), "copying a type");
+    case ColumnKind::String: return h5::string_type(string_bytes);
+  }
+  return {};
+}
+
+std::uint64_t bytes_per_value(const layout::ColumnSpec& c) {
+  switch (c.kind) {
+    case ColumnKind::Float64:
+    case ColumnKind::Int64: return 8;
+    case ColumnKind::Bool: return 1;
+    case ColumnKind::String: return c.string_bytes;
+  }
+  return 0;
+}
+
+std::size_t longest(const std::vector<std::string>& names) {
+  std::size_t width = 1;
+  for (const auto& n : names) width = std::max(width, n.size());
+  return width;
+}
+
+void create_column(hid_t group, const layout::ColumnSpec& spec, std::size_t rows) {
+  h5::Handle type = file_type(spec.kind, spec.string_bytes);
+  std::vector<char> fill(std::max<std::size_t>(bytes_per_value(spec), 8), '\0');
+  if (spec.kind == ColumnKind::Float64) {
+    double nan = kNotANumber;
+    std::memcpy(fill.data(), &nan, sizeof nan);
+  }
+  if (!spec.string_fill.empty()) std::memcpy(fill.data(), spec.string_fill.data(), spec.string_fill.size());
+  h5::create_dataset(group, std::string(spec.name), type.get(), {rows}, fill.data());
+}
+
+void create_name_list(hid_t group, const std::string& name, const std::vector<std::string>& names) {
+  h5::Handle type = h5::string_type(longest(names));
+  h5::Handle dataset = h5::create_dataset(group, name, type.get(), {names.size()}, nullptr);
+  h5::write_strings(dataset.get(), names);
+}
+
+void write_table(StoreFile& file, const layout::TableSpec& spec, const Table& table) {
+  h5::Handle group = h5::create_group(file.root(), std::string(spec.name));
+  for (const layout::ColumnSpec& c : spec.columns) create_column(group.get(), c, table.rows());
+  std::vector<std::size_t> rows = all_rows(table.rows());
+  Table plan = table.select(rows, layout::column_names(spec, layout::ColumnRole::Plan));
+  file.write_rows(std::string(spec.name), rows, plan);
+}
+
+void write_study(StoreFile& file, const StoreContents& c, const std::string& created_utc) {
+  h5::write_text_attribute(file.root(), layout::kFormatAttribute, layout::kFormatName);
+  h5::write_int_attribute(file.root(), layout::kFormatVersionAttribute, layout::kFormatVersion);
+  h5::write_text_attribute(file.root(), layout::kToolVersionAttribute, c.provenance.tool_version);
+  h5::write_text_attribute(file.root(), layout::kCreatedAttribute, created_utc);
+  h5::Handle study = h5::create_group(file.root(), layout::kStudyGroup);
+  const Provenance& p = c.provenance;
+  h5::write_text_attribute(study.get(), layout::kSpecFileAttribute, p.spec_file);
+  h5::write_text_attribute(study.get(), layout::kSpecSha256Attribute, p.spec_sha256);
+  h5::write_text_attribute(study.get(), layout::kModelFileAttribute, p.model_file);
+  h5::write_text_attribute(study.get(), layout::kModelSha256Attribute, p.model_sha256);
+  h5::create_text_dataset(study.get(), layout::kSpecText, p.spec_text);
+  h5::create_text_dataset(study.get(), layout::kEffectiveToml, p.effective_toml);
+  create_name_list(study.get(), layout::kOverrides, p.overrides);
+  h5::Handle timestamp = h5::string_type(layout::kTimestampBytes);
+  std::vector<char> empty(layout::kTimestampBytes, '\0');
+  h5::create_dataset(study.get(), layout::kUpdated, timestamp.get(), {}, empty.data());
+}
+
+void write_activations(StoreFile& file, const StoreContents& c) {
+  h5::Handle group = h5::create_group(file.root(), layout::kActivationsGroup);
+  create_name_list(group.get(), layout::kLevelId, c.levels.strings("level_id"));
+  create_name_list(group.get(), layout::kMuscleNames, c.muscle_names);
+  double nan = kNotANumber;
+  h5::Dims shape{c.levels.rows(), c.muscle_names.size()};
+  for (const char* name : {layout::kActivation, layout::kTendonForce}) h5::create_dataset(group.get(), name, H5T_IEEE_F64LE, shape, &nan);
+}
+
+void write_trajectory_structure(StoreFile& file, const StoreContents& c) {
+  h5::Handle group = h5::create_group(file.root(), layout::kTrajectoriesGroup);
+  const simulate::TrajectoryLayout& t = c.trajectory_layout;
+  std::size_t tasks = c.tasks.rows();
+  create_name_list(group.get(), layout::kCoordinateNames, t.coordinate_names);
+  if (t.muscle_forces) create_name_list(group.get(), layout::kMuscleNames, t.muscle_names);
+  std::int64_t no_samples = 0;
+  std::int32_t no_vertices = 0;
+  h5::create_dataset(group.get(), layout::kSampleCount, H5T_STD_I64LE, {tasks}, &no_samples);
+  h5::create_dataset(group.get(), layout::kBosVertices, H5T_STD_I32LE, trajectory_shape(tasks, t.max_samples, {}), &no_vertices);
+  double nan = kNotANumber;
+  for (const layout::TrajectoryField& f : layout::trajectory_fields(t))
+    h5::create_dataset(group.get(), std::string(f.name), H5T_IEEE_F64LE, trajectory_shape(tasks, t.max_samples, f.per_sample), &nan);
+}
+
+std::uint64_t trajectory_bytes(const StoreContents& c) {
+  if (!c.keep_trajectories) return 0;
+  std::uint64_t per_sample_values = 1;  // bos_vertices (int32, counted as 8 for margin)
+  for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout)) {
+    std::uint64_t values = 1;
+    for (std::size_t d : f.per_sample) values *= d;
+    per_sample_values += values;
+  }
+  return 8 * per_sample_values * static_cast<std::uint64_t>(c.trajectory_layout.max_samples) * c.tasks.rows();
+}
+
+}  // namespace
+
+h5::Dims trajectory_shape(std::size_t tasks, int max_samples, const std::vector<std::size_t>& per_sample) {
+  h5::Dims shape{tasks, static_cast<hsize_t>(max_samples)};
+  shape.insert(shape.end(), per_sample.begin(), per_sample.end());
+  return shape;
+}
+
+std::uint64_t estimated_file_bytes(const StoreContents& c) {
+  std::uint64_t bytes = kMetadataAllowanceBytes + c.provenance.spec_text.size() + c.provenance.effective_toml.size();
+  for (const layout::TableSpec* spec : layout::row_tables()) {
+    std::uint64_t rows = spec == &layout::tasks() ? c.tasks.rows() : spec == &layout::levels() ? c.levels.rows() : c.configs.rows();
+    for (const layout::ColumnSpec& column : spec->columns) bytes += rows * bytes_per_value(column);
+  }
+  bytes += 2 * 8 * c.activations.size();
+  return bytes + trajectory_bytes(c);
+}
+
+void write_structure(StoreFile& file, const StoreContents& c, const std::string& created_utc) {
+  write_study(file, c, created_utc);
+  write_table(file, layout::configs(), c.configs);
+  write_table(file, layout::levels(), c.levels);
+  write_table(file, layout::tasks(), c.tasks);
+  write_table(file, layout::overall(), c.overall);
+  write_activations(file, c);
+  if (c.keep_trajectories) write_trajectory_structure(file, c);
+}
+
+}  // namespace stancesweep::results

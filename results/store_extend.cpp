@@ -1,0 +1,143 @@
+// Extending a study: rebuild next to the store, carry committed rows over, rename.
+#include <bit>
+
+#include "results/store_impl.h"
+
+namespace stancesweep::results {
+
+namespace {
+
+struct RowPair {
+  std::size_t before, after;
+};
+
+[[noreturn]] void refuse(const std::string& path, const std::string& problem) {
+  throw InputError({path, 0, {}}, "cannot extend the store: " + problem);
+}
+
+bool same_layout(const simulate::TrajectoryLayout& a, const simulate::TrajectoryLayout& b) {
+  return a.coordinate_names == b.coordinate_names && a.muscle_names == b.muscle_names && a.max_bos_vertices == b.max_bos_vertices &&
+         a.max_samples == b.max_samples && a.muscle_forces == b.muscle_forces;
+}
+
+void require_same_shapes(const StoreContents& before, const StoreContents& after, const std::string& path) {
+  if (before.muscle_names != after.muscle_names) refuse(path, "the muscle names differ from the store's");
+  if (before.keep_trajectories != after.keep_trajectories) refuse(path, "one study keeps trajectories and the other does not");
+  if (before.keep_trajectories && !same_layout(before.trajectory_layout, after.trajectory_layout))
+    refuse(path, "the trajectory layout (coordinates, muscles, samples or BOS vertices) differs from the store's");
+}
+
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+// Committed rows keep their meaning: the same id must name the same thing.
+std::vector<RowPair> committed_levels(const StoreContents& before, const StoreContents& after, const std::string& path) {
+  std::vector<RowPair> pairs;
+  for (std::size_t row = 0; row < before.levels.rows(); ++row) {
+    if (before.level_status(row) == RowStatus::Pending) continue;
+    const std::string& id = before.levels.strings("level_id")[row];
+    auto it = after.level_rows.find(id);
+    if (it == after.level_rows.end()) refuse(path, fmt::format("committed level {} is missing from the extended study", id));
+    if (before.levels.ints("is_base")[row] != after.levels.ints("is_base")[it->second] ||
+        !same_bits(before.levels.doubles("target_knee_stiffness")[row], after.levels.doubles("target_knee_stiffness")[it->second]))
+      refuse(path, fmt::format("level {} has a different target in the extended study", id));
+    pairs.push_back({row, it->second});
+  }
+  return pairs;
+}
+
+std::vector<RowPair> committed_tasks(const StoreContents& before, const StoreContents& after, const std::string& path) {
+  std::vector<RowPair> pairs;
+  for (std::size_t row = 0; row < before.tasks.rows(); ++row) {
+    if (before.task_status(row) == RowStatus::Pending) continue;
+    std::int64_t id = before.tasks.ints("task_id")[row];
+    auto it = after.task_rows.find(id);
+    if (it == after.task_rows.end()) refuse(path, fmt::format("committed task {} is missing from the extended study", id));
+    for (std::string_view column : {"config_id", "muscle_model", "level_id"})
+      if (before.tasks.strings(column)[row] != after.tasks.strings(column)[it->second])
+        refuse(path, fmt::format("task {} has a different {} in the extended study", id, column));
+    if (!same_bits(before.tasks.doubles("displacement")[row], after.tasks.doubles("displacement")[it->second]))
+      refuse(path, fmt::format("task {} has a different displacement in the extended study", id));
+    pairs.push_back({row, it->second});
+  }
+  return pairs;
+}
+
+std::vector<std::string> carried_columns(const layout::TableSpec& spec) {
+  std::vector<std::string> names = layout::column_names(spec, layout::ColumnRole::Result);
+  for (std::string& name : layout::column_names(spec, layout::ColumnRole::Commit)) names.push_back(std::move(name));
+  return names;
+}
+
+void carry_rows(const layout::TableSpec& spec, const Table& from, Table& to, const std::vector<RowPair>& pairs) {
+  std::vector<std::size_t> before, after;
+  for (const RowPair& p : pairs) {
+    before.push_back(p.before);
+    after.push_back(p.after);
+  }
+  to.assign_rows(after, from.select(before, carried_columns(spec)));
+}
+
+void carry_matrix(const std::vector<double>& from, std::vector<double>& to, std::size_t columns, const std::vector<RowPair>& pairs) {
+  for (const RowPair& p : pairs)
+    std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(p.before * columns), columns,
+                to.begin() + static_cast<std::ptrdiff_t>(p.after * columns));
+}
+
+void write_carried_results(StoreFile& file, const StoreContents& c) {
+  for (const layout::TableSpec* spec : {&layout::levels(), &layout::tasks()}) {
+    const Table& table = spec == &layout::levels() ? c.levels : c.tasks;
+    std::vector<std::size_t> rows = all_rows(table.rows());
+    file.write_rows(std::string(spec->name), rows, table.select(rows, carried_columns(*spec)));
+  }
+  write_overall_rows(file, c, all_rows(c.configs.rows()));
+  auto matrix = [&](const char* name) { return file.dataset(fmt::format("{}/{}", layout::kActivationsGroup, name)); };
+  h5::write_whole(matrix(layout::kActivation), H5T_NATIVE_DOUBLE, c.activations.data());
+  h5::write_whole(matrix(layout::kTendonForce), H5T_NATIVE_DOUBLE, c.tendon_forces.data());
+}
+
+void carry_trajectories(StoreFile& from_file, const StoreContents& from, StoreFile& to_file, const StoreContents& to,
+                        const std::vector<RowPair>& pairs) {
+  if (!to.keep_trajectories || pairs.empty()) return;
+  Table samples(layout::kTrajectoriesGroup);
+  auto& counts = std::get<std::vector<std::int64_t>>(samples.add_column(layout::kSampleCount, ColumnKind::Int64, pairs.size()).values);
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    simulate::Trajectory t = read_trajectory(from_file, from, pairs[i].before);
+    write_trajectory(to_file, to, pairs[i].after, t);
+    counts[i] = static_cast<std::int64_t>(t.samples);
+    rows.push_back(pairs[i].after);
+  }
+  to_file.write_rows(layout::kTrajectoriesGroup, rows, samples);
+}
+
+}  // namespace
+
+Store Store::extend(const std::string& path, const StudyDefinition& extended) {
+  return with_store_errors(path, [&] {
+    require_regular_file(path);
+    // The lock keeps other writers out during the rebuild; the old file is
+    // only read, so it is untouched until the new one replaces it.
+    WriteLock old_lock = WriteLock::acquire(path);
+    StoreFile old_file = StoreFile::open_read_only(path);
+    StoreContents before = load_contents(old_file);
+    StoreContents after = contents_for(extended, path);
+    require_same_shapes(before, after, path);
+    std::vector<RowPair> levels = committed_levels(before, after, path);
+    std::vector<RowPair> tasks = committed_tasks(before, after, path);
+    carry_rows(layout::levels(), before.levels, after.levels, levels);
+    carry_rows(layout::tasks(), before.tasks, after.tasks, tasks);
+    carry_matrix(before.activations, after.activations, after.muscle_names.size(), levels);
+    carry_matrix(before.tendon_forces, after.tendon_forces, after.muscle_names.size(), levels);
+    refresh_overall(after, all_rows(after.configs.rows()));
+    WriteLock lock = build_beside(path, Replace::Yes, estimated_file_bytes(after), [&](StoreFile& file) {
+      write_structure(file, after, before.metadata.created_utc);
+      write_carried_results(file, after);
+      carry_trajectories(old_file, before, file, after, tasks);
+      write_updated(file, utc_now());
+    });
+    old_file.close();
+    return open_writable(path, std::move(lock));
+  });
+}
+
+}  // namespace stancesweep::results

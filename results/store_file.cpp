@@ -1,0 +1,115 @@
+#include "results/store_file.h"
+
+#include <sys/stat.h>
+
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "results/durable_file.h"
+#include "results/h5/error.h"
+#include "results/h5/io.h"
+
+namespace stancesweep::results {
+
+namespace {
+
+// No HDF5 file locking (the WriteLock replaces it, and h5py readers must be able
+// to open a store during a sweep); no sieve buffer, so a write of some rows
+// writes exactly those bytes and never rewrites neighbouring rows.
+h5::Handle access_plist(bool for_creation) {
+  h5::Handle fapl = h5::own_plist(H5Pcreate(H5P_FILE_ACCESS), "making file access properties");
+  h5::check(H5Pset_file_locking(fapl.get(), 0, 1), "turning off HDF5 file locking");
+  h5::check(H5Pset_sieve_buf_size(fapl.get(), 0), "turning off the sieve buffer");
+  // The 1.8 file format: checksummed metadata, readable by every HDF5 since
+  // 1.8, and no "file open for writing" flag that a killed writer would leave set.
+  if (for_creation) h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "choosing the file format");
+  return fapl;
+}
+
+}  // namespace
+
+void require_regular_file(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) throw InputError({path, 0, {}}, "no such store (the file does not exist)");
+  if (!S_ISREG(info.st_mode)) throw InputError({path, 0, {}}, "is not a file");
+  if (info.st_size == 0) throw InputError({path, 0, {}}, "is empty, not a StanceSweep results store");
+}
+
+namespace {
+
+h5::Handle open_hdf5(const std::string& path, unsigned flags) {
+  require_regular_file(path);
+  h5::quiet_this_thread();
+  h5::Handle fapl = access_plist(false);
+  htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+  if (is_hdf5 <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw InputError({path, 0, {}}, "is not an HDF5 file, so not a StanceSweep results store");
+  }
+  hid_t id = H5Fopen(path.c_str(), flags, fapl.get());
+  if (id < 0) throw InputError({path, 0, {}}, "the HDF5 file is damaged or truncated: " + h5::take_error_stack());
+  return h5::Handle(id, H5Fclose);
+}
+
+}  // namespace
+
+StoreFile::StoreFile(std::string path, WriteLock lock, h5::Handle file)
+    : path_(std::move(path)), lock_(std::move(lock)), file_(std::move(file)) {}
+
+StoreFile StoreFile::open_read_only(const std::string& path) { return {path, WriteLock(), open_hdf5(path, H5F_ACC_RDONLY)}; }
+
+StoreFile StoreFile::open_writable(const std::string& path, WriteLock lock) {
+  h5::Handle file = open_hdf5(path, H5F_ACC_RDWR);
+  return {path, std::move(lock), std::move(file)};
+}
+
+StoreFile StoreFile::create(const std::string& path, WriteLock lock) {
+  h5::quiet_this_thread();
+  h5::Handle fapl = access_plist(true);
+  h5::Handle fcpl = h5::own_plist(H5Pcreate(H5P_FILE_CREATE), "making file creation properties");
+  h5::check(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), "tracking creation order");
+  hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
+  if (id < 0) throw InputError({path, 0, {}}, "cannot create the HDF5 file: " + h5::take_error_stack());
+  return {path, std::move(lock), h5::Handle(id, H5Fclose)};
+}
+
+hid_t StoreFile::dataset(const std::string& name) {
+  auto it = datasets_.find(name);
+  if (it == datasets_.end()) it = datasets_.emplace(name, h5::open_dataset(file_.get(), name)).first;
+  return it->second.get();
+}
+
+namespace {
+
+void write_column(hid_t dataset, const std::vector<hsize_t>& rows, const Column& column) {
+  if (const auto* v = std::get_if<std::vector<double>>(&column.values)) {
+    h5::write_rows(dataset, H5T_NATIVE_DOUBLE, rows, v->data());
+  } else if (const auto* v = std::get_if<std::vector<std::int64_t>>(&column.values)) {
+    h5::write_rows(dataset, H5T_NATIVE_INT64, rows, v->data());
+  } else {
+    std::size_t width = h5::dataset_type_size(dataset);
+    h5::Handle memory_type = h5::string_type(width);
+    std::vector<char> packed = h5::pack_strings(std::get<std::vector<std::string>>(column.values), width);
+    h5::write_rows(dataset, memory_type.get(), rows, packed.data());
+  }
+}
+
+}  // namespace
+
+void StoreFile::write_rows(const std::string& group, std::span<const std::size_t> rows, const Table& values) {
+  std::vector<hsize_t> offsets(rows.begin(), rows.end());
+  for (const Column& column : values.columns()) write_column(dataset(group + "/" + column.name), offsets, column);
+}
+
+void StoreFile::sync() {
+  h5::check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), "flushing the store");
+  sync_descriptor(lock_.fd(), path_);
+}
+
+WriteLock StoreFile::close() {
+  datasets_.clear();
+  file_.close("closing the store");
+  return std::move(lock_);
+}
+
+}  // namespace stancesweep::results

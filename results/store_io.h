@@ -1,0 +1,39 @@
+#pragma once
+// Reading and writing a store's datasets. Internal to results/.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "results/h5/io.h"
+#include "results/store_contents.h"
+#include "results/store_file.h"
+
+namespace stancesweep::results {
+
+// "2024-05-01T12:34:56.789Z"
+std::string utc_now();
+
+// Raw bytes the datasets of `contents` occupy, plus room for metadata.
+std::uint64_t estimated_file_bytes(const StoreContents& contents);
+// Every group, dataset and attribute of a new store, each dataset at its final
+// size and filled; then the plan columns.
+void write_structure(StoreFile& file, const StoreContents& contents, const std::string& created_utc);
+
+// Reads and validates everything but the trajectories; InputError naming the
+// file and the dataset on anything unexpected.
+StoreContents load_contents(StoreFile& file);
+
+void write_updated(StoreFile& file, const std::string& utc);
+// One row of a levels x muscles matrix (activation, tendon_force).
+void write_matrix_row(StoreFile& file, const std::string& dataset, std::size_t row, const std::vector<double>& values);
+
+// tasks x max_samples x per_sample...
+h5::Dims trajectory_shape(std::size_t tasks, int max_samples, const std::vector<std::size_t>& per_sample);
+// One task's slab of every trajectory dataset (padded with NaN).
+void write_trajectory(StoreFile& file, const StoreContents& contents, std::size_t task_row, const simulate::Trajectory& t);
+simulate::Trajectory read_trajectory(StoreFile& file, const StoreContents& contents, std::size_t task_row);
+// std::invalid_argument unless `t` fits the store's trajectory layout.
+void require_fitting_trajectory(const StoreContents& contents, std::int64_t task_id, const simulate::Trajectory& t);
+
+}  // namespace stancesweep::results

@@ -1,0 +1,222 @@
+// Reading a store back, checking every dataset against the layout on the way.
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "results/h5/error.h"
+#include "results/h5/io.h"
+#include "results/store_io.h"
+
+namespace stancesweep::results {
+
+namespace {
+
+[[noreturn]] void reject(const std::string& path, const std::string& object, const std::string& problem) {
+  throw InputError({path, 0, object}, problem);
+}
+
+void require_store_format(StoreFile& file) {
+  std::optional<std::string> format = h5::read_text_attribute(file.root(), layout::kFormatAttribute);
+  if (!format)
+    throw InputError({file.path(), 0, {}}, fmt::format("is an HDF5 file but not a StanceSweep results store (the root group has no "
+                                                "'{}' attribute)", layout::kFormatAttribute));
+  if (*format != layout::kFormatName)
+    reject(file.path(), fmt::format("/@{}", layout::kFormatAttribute),
+           fmt::format("is '{}', expected '{}': not a StanceSweep results store", *format, layout::kFormatName));
+  std::optional<long long> version = h5::read_int_attribute(file.root(), layout::kFormatVersionAttribute);
+  if (!version) reject(file.path(), fmt::format("/@{}", layout::kFormatVersionAttribute), "missing");
+  if (*version != layout::kFormatVersion)
+    reject(file.path(), fmt::format("/@{}", layout::kFormatVersionAttribute),
+           fmt::format("format version {} is not supported: this stancesweep reads version {}{}", *version, layout::kFormatVersion,
+                       *version > layout::kFormatVersion ? " (the store was written by a newer stancesweep)" : ""));
+}
+
+std::string required_text_attribute(StoreFile& file, hid_t object, const std::string& object_path, const char* name) {
+  std::optional<std::string> value = h5::read_text_attribute(object, name);
+  if (!value) reject(file.path(), fmt::format("{}@{}", object_path, name), "missing attribute");
+  return *value;
+}
+
+std::string describe(const h5::Dims& dims) {
+  if (dims.empty()) return "a scalar";
+  std::vector<std::string> sizes;
+  for (hsize_t d : dims) sizes.push_back(std::to_string(d));
+  return "shape " + join(sizes, " x ");
+}
+
+H5T_class_t type_class_of(ColumnKind kind) {
+  switch (kind) {
+    case ColumnKind::Float64: return H5T_FLOAT;
+    case ColumnKind::Int64:
+    case ColumnKind::Bool: return H5T_INTEGER;
+    case ColumnKind::String: return H5T_STRING;
+  }
+  return H5T_NO_CLASS;
+}
+
+// Opens `name` and checks its shape, its type class and that its stored bytes
+// match its shape (so a damaged header cannot make us allocate wildly).
+hid_t checked_dataset(StoreFile& file, const std::string& name, const h5::Dims& shape, H5T_class_t type_class) {
+  std::string object = "/" + name;
+  if (!h5::has_object(file.root(), name)) reject(file.path(), object, "missing dataset");
+  hid_t dataset = file.dataset(name);
+  h5::Dims dims = h5::dataset_dims(dataset);
+  if (dims != shape) reject(file.path(), object, fmt::format("expected {}, found {}", describe(shape), describe(dims)));
+  if (h5::dataset_type_class(dataset) != type_class || (type_class == H5T_STRING && h5::dataset_is_variable_string(dataset)))
+    reject(file.path(), object, "has the wrong element type");
+  hsize_t file_bytes = 0;
+  H5Fget_filesize(file.root(), &file_bytes);
+  hsize_t expected = h5::element_count(dims) * h5::dataset_type_size(dataset);
+  hsize_t stored = h5::dataset_storage_bytes(dataset);
+  if (stored != expected || stored > file_bytes)
+    reject(file.path(), object, fmt::format("holds {} bytes where its shape needs {}: the file is damaged", stored, expected));
+  return dataset;
+}
+
+void read_column(StoreFile& file, const std::string& name, Column& column) {
+  hid_t dataset = checked_dataset(file, name, {column.size()}, type_class_of(column.kind));
+  if (auto* v = std::get_if<std::vector<double>>(&column.values)) {
+    h5::read_whole(dataset, H5T_NATIVE_DOUBLE, v->data());
+  } else if (auto* v = std::get_if<std::vector<std::int64_t>>(&column.values)) {
+    h5::read_whole(dataset, H5T_NATIVE_INT64, v->data());
+    if (column.kind == ColumnKind::Bool)
+      for (std::int64_t b : *v)
+        if (b != 0 && b != 1) reject(file.path(), "/" + name, fmt::format("holds {}, expected 0 or 1", b));
+  } else {
+    std::get<std::vector<std::string>>(column.values) = h5::read_strings(dataset);
+  }
+}
+
+h5::Dims existing_dims(StoreFile& file, const std::string& name) {
+  if (!h5::has_object(file.root(), name)) reject(file.path(), "/" + name, "missing dataset");
+  return h5::dataset_dims(file.dataset(name));
+}
+
+std::size_t length_of_list(StoreFile& file, const std::string& name) {
+  h5::Dims dims = existing_dims(file, name);
+  if (dims.size() != 1) reject(file.path(), "/" + name, fmt::format("expected a 1-D dataset, found {}", describe(dims)));
+  return dims[0];
+}
+
+// Checked before any column is allocated, so the row count is backed by bytes in the file.
+std::size_t row_count(StoreFile& file, const layout::TableSpec& spec) {
+  std::string name = fmt::format("{}/{}", spec.name, spec.row_key);
+  std::size_t rows = length_of_list(file, name);
+  checked_dataset(file, name, {rows}, type_class_of(layout::column_spec(spec, spec.row_key).kind));
+  return rows;
+}
+
+Table read_table(StoreFile& file, const layout::TableSpec& spec, std::size_t rows) {
+  Table table = layout::make_table(spec, rows);
+  for (const std::string& name : table.column_names()) read_column(file, fmt::format("{}/{}", spec.name, name), table.column(name));
+  return table;
+}
+
+void require_statuses(const std::string& path, const Table& table) {
+  const auto& statuses = table.strings("status");
+  for (std::size_t row = 0; row < statuses.size(); ++row) {
+    try {
+      parse_status(statuses[row]);
+    } catch (const std::invalid_argument& e) {
+      reject(path, fmt::format("/{}/status", table.name()), fmt::format("row {}: {}", row, e.what()));
+    }
+  }
+}
+
+void read_tables(StoreFile& file, StoreContents& c) {
+  std::size_t configs = row_count(file, layout::configs());
+  c.configs = read_table(file, layout::configs(), configs);
+  c.levels = read_table(file, layout::levels(), row_count(file, layout::levels()));
+  c.tasks = read_table(file, layout::tasks(), row_count(file, layout::tasks()));
+  c.overall = read_table(file, layout::overall(), configs);
+  require_statuses(file.path(), c.levels);
+  require_statuses(file.path(), c.tasks);
+  c.index_rows(file.path());
+}
+
+std::vector<std::string> read_names(StoreFile& file, const std::string& name, std::size_t count) {
+  return h5::read_strings(checked_dataset(file, name, {count}, H5T_STRING));
+}
+
+std::vector<std::string> read_name_list(StoreFile& file, const std::string& name) {
+  return read_names(file, name, length_of_list(file, name));
+}
+
+std::string read_text(StoreFile& file, const std::string& name) {
+  hid_t dataset = checked_dataset(file, name, {}, H5T_STRING);
+  return h5::read_strings(dataset).at(0);
+}
+
+void read_study(StoreFile& file, StoreContents& c) {
+  c.metadata.format_version = layout::kFormatVersion;
+  c.metadata.tool_version = required_text_attribute(file, file.root(), "/", layout::kToolVersionAttribute);
+  c.metadata.created_utc = required_text_attribute(file, file.root(), "/", layout::kCreatedAttribute);
+  std::string study_path = layout::kStudyGroup;
+  if (!h5::has_object(file.root(), study_path)) reject(file.path(), "/" + study_path, "missing group");
+  h5::Handle study = h5::open_group(file.root(), study_path);
+  Provenance& p = c.provenance;
+  p.tool_version = c.metadata.tool_version;
+  p.spec_file = required_text_attribute(file, study.get(), "/study", layout::kSpecFileAttribute);
+  p.spec_sha256 = required_text_attribute(file, study.get(), "/study", layout::kSpecSha256Attribute);
+  p.model_file = required_text_attribute(file, study.get(), "/study", layout::kModelFileAttribute);
+  p.model_sha256 = required_text_attribute(file, study.get(), "/study", layout::kModelSha256Attribute);
+  p.spec_text = read_text(file, study_path + "/" + layout::kSpecText);
+  p.effective_toml = read_text(file, study_path + "/" + layout::kEffectiveToml);
+  p.overrides = read_name_list(file, study_path + "/" + layout::kOverrides);
+  c.metadata.updated_utc = read_text(file, study_path + "/" + layout::kUpdated);
+}
+
+void read_matrix(StoreFile& file, const std::string& name, std::size_t rows, std::size_t columns, std::vector<double>& out) {
+  hid_t dataset = checked_dataset(file, name, {rows, columns}, H5T_FLOAT);
+  out.assign(rows * columns, kNotANumber);
+  h5::read_whole(dataset, H5T_NATIVE_DOUBLE, out.data());
+}
+
+void read_activations(StoreFile& file, StoreContents& c) {
+  std::string group = layout::kActivationsGroup;
+  std::vector<std::string> level_ids = read_names(file, group + "/" + layout::kLevelId, c.levels.rows());
+  if (level_ids != c.levels.strings("level_id"))
+    reject(file.path(), "/" + group + "/" + layout::kLevelId, "does not list the levels of /levels in the same order");
+  c.muscle_names = read_name_list(file, group + "/" + layout::kMuscleNames);
+  read_matrix(file, group + "/" + layout::kActivation, c.levels.rows(), c.muscle_names.size(), c.activations);
+  read_matrix(file, group + "/" + layout::kTendonForce, c.levels.rows(), c.muscle_names.size(), c.tendon_forces);
+}
+
+// The layout is read from the datasets' shapes, then every dataset is checked against it.
+void read_trajectory_layout(StoreFile& file, StoreContents& c) {
+  std::string group = layout::kTrajectoriesGroup;
+  c.keep_trajectories = h5::has_object(file.root(), group);
+  if (!c.keep_trajectories) return;
+  simulate::TrajectoryLayout& t = c.trajectory_layout;
+  t.coordinate_names = read_name_list(file, group + "/" + layout::kCoordinateNames);
+  t.muscle_forces = h5::has_object(file.root(), group + "/muscle_force");
+  if (t.muscle_forces) t.muscle_names = read_name_list(file, group + "/" + layout::kMuscleNames);
+  h5::Dims time_dims = existing_dims(file, group + "/time");
+  h5::Dims bos_dims = existing_dims(file, group + "/bos");
+  if (time_dims.size() != 2 || bos_dims.size() != 4)
+    reject(file.path(), "/" + group, "time must be tasks x samples and bos tasks x samples x vertices x 2");
+  t.max_samples = static_cast<int>(time_dims[1]);
+  t.max_bos_vertices = static_cast<int>(bos_dims[2]);
+  std::size_t tasks = c.tasks.rows();
+  checked_dataset(file, group + "/" + layout::kSampleCount, {tasks}, H5T_INTEGER);
+  checked_dataset(file, group + "/" + layout::kBosVertices, trajectory_shape(tasks, t.max_samples, {}), H5T_INTEGER);
+  for (const layout::TrajectoryField& f : layout::trajectory_fields(t))
+    checked_dataset(file, group + "/" + std::string(f.name), trajectory_shape(tasks, t.max_samples, f.per_sample), H5T_FLOAT);
+}
+
+}  // namespace
+
+StoreContents load_contents(StoreFile& file) {
+  try {
+    require_store_format(file);
+    StoreContents c;
+    read_study(file, c);
+    read_tables(file, c);
+    read_activations(file, c);
+    read_trajectory_layout(file, c);
+    return c;
+  } catch (const h5::Error& e) {
+    throw InputError({file.path(), 0, {}}, fmt::format("the store is damaged: {}", e.what()));
+  }
+}
+
+}  // namespace stancesweep::results

@@ -1,0 +1,134 @@
+#pragma once
+// Plain rows the store is written from and read back as. results/ knows
+// nothing of the runner: the runner converts its plan and outcomes into these.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/simulate/trajectory.h"
+#include "results/overall.h"
+
+namespace stancesweep::results {
+
+inline constexpr double kNotANumber = std::numeric_limits<double>::quiet_NaN();
+
+// ---- What the study is (written once, at creation) ----
+
+struct LevelDefinition {
+  std::string level_id;  // "base", "k150", ...
+  bool is_base = false;
+  double target_knee_stiffness_Nm_per_rad = kNotANumber;  // NaN for the base level
+};
+
+struct ConfigDefinition {
+  std::string config_id;     // "srs-k150"
+  std::string muscle_model;  // "hill" or "srs"
+  std::string level_id;      // one of the levels
+};
+
+struct TaskDefinition {
+  std::int64_t task_id = 0;  // unique; stable across extensions of the study
+  std::string config_id;     // one of the configurations
+  double displacement_m = 0.0;
+};
+
+struct Provenance {
+  std::string spec_file;       // as given on the command line
+  std::string spec_text;       // the specification file, unchanged
+  std::string effective_toml;  // after overrides, canonical
+  std::string spec_sha256;     // of effective_toml: the study's identity
+  std::vector<std::string> overrides;  // --set section.key=VALUE, in order
+  std::string model_file;
+  std::string model_sha256;
+  std::string tool_version;
+};
+
+struct StudyDefinition {
+  Provenance provenance;
+  std::vector<LevelDefinition> levels;
+  std::vector<ConfigDefinition> configs;
+  std::vector<TaskDefinition> tasks;
+  std::vector<std::string> muscle_names;  // columns of /activations, in the model's order
+  bool keep_trajectories = false;
+  simulate::TrajectoryLayout trajectory_layout;  // used when keep_trajectories
+};
+
+// ---- What the stages produce (committed in batches) ----
+
+struct JointStiffness {
+  double hip_Nm_per_rad = kNotANumber;
+  double knee_Nm_per_rad = kNotANumber;
+  double ankle_Nm_per_rad = kNotANumber;
+};
+
+// One static optimisation. ok = false stores the level as failed.
+struct LevelResult {
+  std::string level_id;
+  bool ok = false;
+  std::string opt_status;  // the optimiser's status, e.g. "Solve_Succeeded"
+  std::string error;       // kept to 512 bytes
+  std::int64_t iterations = 0;
+  double objective = kNotANumber;
+  double max_constraint_violation = kNotANumber;
+  double max_activation = kNotANumber;
+  JointStiffness achieved_srs;   // SRS estimate (method.md section 4)
+  JointStiffness achieved_hill;  // Hill muscle stiffness
+  std::vector<double> activations;      // one per muscle, StudyDefinition::muscle_names order
+  std::vector<double> tendon_forces_N;  // one per muscle (or empty: NaN)
+  double wall_time_s = kNotANumber;
+};
+
+// One perturbation simulation. ok = false stores the task as failed.
+struct TaskResult {
+  std::int64_t task_id = 0;
+  bool ok = false;
+  std::string error;  // kept to 512 bytes
+  double time_to_fall_s = kNotANumber;
+  double stability_index = kNotANumber;
+  bool fell = false;
+  double wall_time_s = kNotANumber;
+  std::int64_t integrator_steps = 0;
+  simulate::Trajectory trajectory;  // samples == 0 when none (or none kept)
+};
+
+// ---- What reading gives back ----
+
+enum class RowStatus { Pending, Done, Failed };
+const char* to_string(RowStatus status);
+
+struct CommitState {
+  RowStatus status = RowStatus::Pending;
+  std::int64_t commit_count = 0;  // times this row's result was committed
+};
+
+struct LevelRecord {
+  LevelDefinition definition;
+  CommitState state;
+  LevelResult result;  // meaningful unless pending
+};
+
+struct TaskRecord {
+  TaskDefinition definition;
+  CommitState state;
+  TaskResult result;  // without the trajectory: Store::trajectory reads it
+};
+
+struct OverallRecord {
+  std::string config_id;
+  OverallStability stability;  // NaN unless every task of the configuration is done
+};
+
+struct StageCounts {
+  std::size_t total = 0, done = 0, pending = 0, failed = 0;
+};
+
+struct StoreMetadata {
+  long long format_version = 0;
+  std::string tool_version;
+  std::string created_utc;
+  std::string updated_utc;  // empty until the first commit
+};
+
+}  // namespace stancesweep::results

@@ -1,0 +1,52 @@
+#include <iostream>
+
+#include "results/query/format.h"
+#include "results/query/select.h"
+#include "results/store.h"
+#include "runner/cli/commands.h"
+#include "runner/cli/exit_codes.h"
+
+namespace stancesweep::cli {
+
+namespace {
+
+struct QueryOptions {
+  std::string store;
+  std::string table;
+  std::string where;
+  std::string columns;
+  std::string format = "table";
+};
+
+int run_query(const QueryOptions& o) {
+  // The expression is checked before the store is read, so a typo fails fast.
+  results::query::Filter keep_all;
+  results::query::Filter filter = o.where.empty() ? keep_all : results::query::parse_where(o.where);
+  results::Store store = results::Store::open(o.store, results::Store::Access::ReadOnly);
+  results::Table table = store.table(o.table);
+  std::vector<std::size_t> rows = results::query::matching_rows(table, filter);
+  std::vector<std::string> columns = results::query::choose_columns(table, o.columns);
+  std::cout << results::query::render(table.select(rows, columns), results::query::parse_format(o.format));
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void add_query_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("query", "Print a table of a results store, optionally filtered");
+  auto o = std::make_shared<QueryOptions>();
+  cmd->add_option("STORE", o->store, "Results store (.h5)")->required();
+  cmd->add_option("--table", o->table, "Table to print")->required()->check(CLI::IsMember(results::Store::table_names()));
+  cmd->add_option("--where", o->where,
+                  "Comparisons (== != < <= > >=) joined by 'and', e.g. 'muscle_model == \"srs\" and target_knee_stiffness >= 600'; "
+                  "values are numbers, \"text\", true/false or nan");
+  cmd->add_option("--columns", o->columns, "Comma-separated columns to print (default: all, in store order)");
+  cmd->add_option("--format", o->format, "Output format")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(results::query::kFormatNames), std::end(results::query::kFormatNames))))
+      ->capture_default_str();
+  cmd->callback([&action, o] {
+    action = [o] { return run_query(*o); };
+  });
+}
+
+}  // namespace stancesweep::cli

@@ -1,0 +1,1 @@
+ss_add_test(test_musculature SOURCES forward_reference_test.cpp muscle_forces_test.cpp LIBS ss_musculature ss_rig)

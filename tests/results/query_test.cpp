@@ -1,0 +1,135 @@
+// The --where parser, row and column selection, and the output formats.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/common/input_error.h"
+#include "results/query/format.h"
+#include "results/query/select.h"
+
+namespace stancesweep::results::query {
+namespace {
+
+Table sample_table() {
+  Table t("tasks");
+  t.add_column("task_id", ColumnKind::Int64, 0).values = std::vector<std::int64_t>{9007199254740993, 2, 3, 4};  // 2^53 + 1
+  t.add_column("muscle_model", ColumnKind::String, 0).values = std::vector<std::string>{"srs", "hill", "srs", "hill"};
+  t.add_column("target_knee_stiffness", ColumnKind::Float64, 0).values = std::vector<double>{600, 450, NAN, 900};
+  t.add_column("fell", ColumnKind::Bool, 0).values = std::vector<std::int64_t>{1, 0, 0, 1};
+  t.add_column("error", ColumnKind::String, 0).values = std::vector<std::string>{"", "bad, \"worse\"", "", "line\nbreak"};
+  return t;
+}
+
+std::vector<std::size_t> rows_where(const std::string& expression) { return matching_rows(sample_table(), parse_where(expression)); }
+
+std::string where_error(const std::string& expression) {
+  try {
+    rows_where(expression);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "--where");
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(QueryWhere, TheInterfaceExampleSelectsTheRightRows) {
+  EXPECT_EQ(rows_where("muscle_model == \"srs\" and target_knee_stiffness >= 600"), (std::vector<std::size_t>{0}));
+  EXPECT_EQ(rows_where("muscle_model=='hill'AND target_knee_stiffness>500"), (std::vector<std::size_t>{3}));
+}
+
+TEST(QueryWhere, EveryOperatorCompares) {
+  EXPECT_EQ(rows_where("target_knee_stiffness < 600"), (std::vector<std::size_t>{1}));
+  EXPECT_EQ(rows_where("target_knee_stiffness <= 600"), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(rows_where("target_knee_stiffness > 600"), (std::vector<std::size_t>{3}));
+  EXPECT_EQ(rows_where("target_knee_stiffness != 600"), (std::vector<std::size_t>{1, 2, 3}));  // NaN differs from 600
+  EXPECT_EQ(rows_where("muscle_model < \"i\""), (std::vector<std::size_t>{1, 3}));
+  EXPECT_EQ(rows_where("target_knee_stiffness >= -1e3"), (std::vector<std::size_t>{0, 1, 3}));
+}
+
+TEST(QueryWhere, NanTestsForMissingValues) {
+  EXPECT_EQ(rows_where("target_knee_stiffness == nan"), (std::vector<std::size_t>{2}));
+  EXPECT_EQ(rows_where("target_knee_stiffness != nan"), (std::vector<std::size_t>{0, 1, 3}));
+}
+
+TEST(QueryWhere, IntegersCompareExactlyAndBoolsTakeTrueOrFalse) {
+  // 2^53 + 1 is not a double; compared as doubles it would equal 2^53.
+  EXPECT_EQ(rows_where("task_id == 9007199254740993"), (std::vector<std::size_t>{0}));
+  EXPECT_TRUE(rows_where("task_id == 9007199254740992").empty());
+  EXPECT_EQ(rows_where("task_id > 2.5"), (std::vector<std::size_t>{0, 2, 3}));
+  EXPECT_EQ(rows_where("fell == true"), (std::vector<std::size_t>{0, 3}));
+  EXPECT_EQ(rows_where("fell == 0"), (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ(rows_where("error == \"bad, \\\"worse\\\"\""), (std::vector<std::size_t>{1}));
+}
+
+TEST(QueryWhere, SyntaxErrorsSayWhereAndWhat) {
+  EXPECT_NE(where_error("").find("is empty"), std::string::npos);
+  EXPECT_NE(where_error("muscle_model = \"srs\"").find("at character 14 of 'muscle_model = \"srs\"': '=' is not a comparison; use =="),
+            std::string::npos)
+      << where_error("muscle_model = \"srs\"");
+  EXPECT_NE(where_error("muscle_model").find("expected a comparison operator"), std::string::npos);
+  EXPECT_NE(where_error("fell ==").find("expected a value"), std::string::npos);
+  EXPECT_NE(where_error("muscle_model == \"srs").find("no closing \""), std::string::npos);
+  EXPECT_NE(where_error("fell == 1 or fell == 0").find("at character 11"), std::string::npos);
+  EXPECT_NE(where_error("fell == 1 or fell == 0").find("joined by 'and' only"), std::string::npos);
+  EXPECT_NE(where_error("fell == 1 and").find("expected a column name, found the end"), std::string::npos);
+  EXPECT_NE(where_error("(fell == 1)").find("unexpected character '('"), std::string::npos);
+  EXPECT_NE(where_error("task_id == 1.2.3").find("'1.2.3' is not a number"), std::string::npos);
+  EXPECT_NE(where_error("target_knee_stiffness < nan").find("nan can only be compared with == or !="), std::string::npos);
+}
+
+TEST(QueryWhere, UnknownColumnsAndWrongValueKindsAreNamed) {
+  std::string unknown = where_error("muscle == \"srs\"");
+  EXPECT_NE(unknown.find("the tasks table has no column 'muscle'; its columns are task_id, muscle_model"), std::string::npos) << unknown;
+  EXPECT_NE(where_error("muscle_model == srs").find("expected a value"), std::string::npos);
+  EXPECT_NE(where_error("muscle_model == 3").find("column 'muscle_model' holds text: write the value in quotes"), std::string::npos);
+  EXPECT_NE(where_error("target_knee_stiffness == \"600\"").find("holds numbers"), std::string::npos);
+  EXPECT_NE(where_error("fell == \"yes\"").find("holds true/false"), std::string::npos);
+}
+
+TEST(QueryColumns, ChoosesInTheOrderGivenAndNamesUnknownOnes) {
+  Table t = sample_table();
+  EXPECT_EQ(choose_columns(t, ""), t.column_names());
+  EXPECT_EQ(choose_columns(t, "fell, task_id"), (std::vector<std::string>{"fell", "task_id"}));
+  try {
+    choose_columns(t, "task_id,nope");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "--columns");
+    EXPECT_NE(std::string(e.what()).find("no column 'nope'"), std::string::npos);
+  }
+}
+
+TEST(QueryFormat, CsvQuotesWhatNeedsQuotingAndNamesColumnsExactly) {
+  std::string csv = render(sample_table(), Format::Csv);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "task_id,muscle_model,target_knee_stiffness,fell,error");
+  EXPECT_NE(csv.find("\n2,hill,450,false,\"bad, \"\"worse\"\"\"\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("3,srs,nan,false,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\"line\nbreak\""), std::string::npos) << csv;
+}
+
+TEST(QueryFormat, JsonHasOneObjectPerRowWithNullForNaN) {
+  auto rows = nlohmann::ordered_json::parse(render(sample_table(), Format::Json));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0]["task_id"].get<std::int64_t>(), 9007199254740993);
+  EXPECT_TRUE(rows[2]["target_knee_stiffness"].is_null());
+  EXPECT_EQ(rows[1]["error"], "bad, \"worse\"");
+  EXPECT_EQ(rows[3]["fell"], true);
+  EXPECT_EQ(rows[0].begin().key(), "task_id") << "keys keep the column order";
+}
+
+TEST(QueryFormat, NumbersReadBackToTheSameDouble) {
+  Table t("t");
+  t.add_column("x", ColumnKind::Float64, 0).values = std::vector<double>{0.1 + 0.2, 1e-300, 600.0};
+  EXPECT_EQ(render(t, Format::Csv), "x\n0.30000000000000004\n1e-300\n600\n");
+}
+
+TEST(QueryFormat, TablesAlignNumbersRight) {
+  Table t("t");
+  t.add_column("name", ColumnKind::String, 0).values = std::vector<std::string>{"a", "bbb"};
+  t.add_column("value", ColumnKind::Float64, 0).values = std::vector<double>{1.5, 100};
+  EXPECT_EQ(render(t, Format::Table), "name  value\na       1.5\nbbb     100\n");
+}
+
+}  // namespace
+}  // namespace stancesweep::results::query

@@ -1,0 +1,69 @@
+"""Checks tools/python/stancesweep_store.py against a store written by the C++ tests.
+
+Usage: store_reader_check.py STORE.h5 EXPECTED.json  (run by python_reader_test.cpp)
+Values are compared exactly: the JSON carries every double in its shortest
+round-trip form, so reading it back gives the same bits.
+"""
+import json
+import math
+import sys
+
+import numpy as np
+
+import stancesweep_store as ss
+
+
+def same(a, b):
+    if b is None:
+        return isinstance(a, float) and math.isnan(a)
+    return a == b
+
+
+def check(condition, message):
+    if not condition:
+        raise AssertionError(message)
+
+
+def check_table(store, name, want):
+    frame = ss.load_table(store, name)
+    check(list(frame.columns) == want["columns"], f"{name}: columns {list(frame.columns)} != {want['columns']}")
+    check(len(frame) == want["rows"], f"{name}: {len(frame)} rows, expected {want['rows']}")
+    for key, expected in want.get("values", {}).items():
+        got = [v.item() if hasattr(v, "item") else v for v in frame[key]]
+        check(len(got) == len(expected) and all(same(g, e) for g, e in zip(got, expected)),
+              f"{name}.{key}: {got} != {expected}")
+
+
+def check_trajectory(store, want):
+    t = ss.trajectory(store, want["task_id"])
+    check(t["coordinate_names"] == want["coordinate_names"], f"coordinate names {t['coordinate_names']}")
+    check(t["muscle_names"] == want["muscle_names"], f"muscle names {t['muscle_names']}")
+    check(t["time"].shape == (want["samples"],), f"time shape {t['time'].shape}")
+    check(t["q"].shape == (want["samples"], len(want["coordinate_names"])), f"q shape {t['q'].shape}")
+    check(t["bos"].shape[1:] == (want["max_bos_vertices"], 2), f"bos shape {t['bos'].shape}")
+    for field in ("time", "q", "bos_vertices", "muscle_force", "contact_force"):
+        expected = np.array(want[field], dtype=float).reshape(t[field].shape)
+        check(np.array_equal(t[field], expected, equal_nan=True), f"trajectory {field}: {t[field]} != {expected}")
+
+
+def main(store, expected_file):
+    with open(expected_file) as f:
+        want = json.load(f)
+    for name, table in want["tables"].items():
+        check_table(store, name, table)
+    check(ss.tasks(store).fell.dtype == bool and ss.configs(store).is_base.dtype == bool, "bool columns read back as bool")
+    for t in want["trajectories"]:
+        check_trajectory(store, t)
+    meta = ss.metadata(store)
+    for key, value in want["metadata"].items():
+        check(meta[key] == value, f"metadata {key}: {meta[key]!r} != {value!r}")
+    try:
+        ss.load_table(want["foreign_file"], "tasks")
+        check(False, "a foreign HDF5 file was read as a store")
+    except ss.StoreFormatError as e:
+        check(want["foreign_file"] in str(e), f"the error names the file: {e}")
+    print("stancesweep_store: every check passed")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
