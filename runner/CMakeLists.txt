@@ -12,6 +12,8 @@ target_sources(ss_cli PRIVATE cli/status.cpp cli/query.cpp)
 target_link_libraries(ss_cli PUBLIC ss_results)
 
 target_link_libraries(ss_cli PUBLIC ss_spec ss_path)
+target_sources(ss_cli PRIVATE cli/stiffness.cpp)
+target_link_libraries(ss_cli PUBLIC ss_stiffness)
 target_link_libraries(ss_cli PUBLIC ss_model stancesweep_flags CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE stancesweep_simbody PkgConfig::IPOPT TBB::tbb stancesweep_hdf5)
 

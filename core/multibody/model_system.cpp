@@ -6,6 +6,7 @@
 
 #include "core/multibody/joint_transform.h"
 #include "core/multibody/simtk_function.h"
+#include "core/multibody/spatial_transform_mobilizer.h"
 
 namespace stancesweep::multibody {
 
@@ -40,17 +41,31 @@ MassProperties mass_properties(const model::Body& body) {
   return MassProperties(body.mass, com, about_com.shiftFromMassCenter(com, body.mass));
 }
 
-ModelSystem::ModelSystem(const model::Model& model)
+ModelSystem::ModelSystem(const model::Model& model, CustomJointMobilizer custom)
     : model_(model),
+      custom_(custom),
       system_(std::make_unique<MultibodySystem>()),
       matter_(*system_),
       forces_(*system_),
-      gravity_(forces_, matter_, to_vec3(model.gravity)),
       mobods_(model.bodies.size()),
       slots_(model.coordinates.size()) {
+  gravity_ = forces_.add(new GravityForce(matter_, to_vec3(model.gravity)));
   mobods_[0] = GroundIndex;
   for (int j : joints_in_tree_order(model_)) add_joint(model_.joints[j]);
   lock_coordinates();
+}
+
+Vector_<SpatialVec> ModelSystem::gravity_body_forces(const State& state) const {
+  Vector_<SpatialVec> body(matter_.getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+  Vector_<Vec3> particles;
+  Vector mobility;
+  gravity_->calcForce(state, body, particles, mobility);
+  return body;
+}
+
+GeneralForceSubsystem& ModelSystem::simbody_forces() {
+  if (!simbody_forces_) simbody_forces_ = std::make_unique<GeneralForceSubsystem>(*system_);
+  return *simbody_forces_;
 }
 
 Transform ModelSystem::frame_in_body(int frame) const { return multibody::frame_in_body(model_, frame); }
@@ -65,6 +80,12 @@ void ModelSystem::add_joint(const model::Joint& joint) {
     case model::JointType::Custom: {
       if (joint.coordinates.empty()) {
         mobilized = MobilizedBody::Weld(parent, X_PF * mobilizer_transform(joint, {}), body, X_BM);
+        break;
+      }
+      if (custom_ == CustomJointMobilizer::SpatialTransform) {
+        const MobilizedBodyIndex next(matter_.getNumBodies());
+        mobilized = MobilizedBody::Custom(parent, new SpatialTransformMobilizer(matter_, joint, next), X_PF, body, X_BM);
+        if (mobilized.getMobilizedBodyIndex() != next) throw std::logic_error("unexpected mobilized body index");
         break;
       }
       std::vector<const Function*> functions;

@@ -1,6 +1,6 @@
 #pragma once
 // A model description assembled on Simbody: one MultibodySystem with its matter
-// and force subsystems, gravity, a mobilized body per model body (created in
+// and force subsystems (ours, see force_elements.h), gravity, a mobilized body per model body (created in
 // OpenSim's multibody-tree order: breadth first from ground, file order within a
 // level) and a prescribed-motion constraint per locked coordinate.
 //
@@ -13,6 +13,7 @@
 
 #include "core/common/simbody.h"
 #include "core/model/model.h"
+#include "core/multibody/force_elements.h"
 #include "core/multibody/joint_transform.h"
 
 namespace stancesweep::multibody {
@@ -23,9 +24,14 @@ struct CoordinateSlot {
   int mobility = 0;  // index of the coordinate within its mobilizer's q (== u) list
 };
 
+// How CustomJoints become mobilizers: our SpatialTransformMobilizer (default)
+// or Simbody's MobilizedBody::FunctionBased, which computes the same motion
+// with heap allocations in every call (kept to check the former against).
+enum class CustomJointMobilizer { SpatialTransform, FunctionBased };
+
 class ModelSystem {
  public:
-  explicit ModelSystem(const model::Model& model);
+  explicit ModelSystem(const model::Model& model, CustomJointMobilizer custom = CustomJointMobilizer::SpatialTransform);
   ModelSystem(const ModelSystem&) = delete;
   ModelSystem& operator=(const ModelSystem&) = delete;
 
@@ -34,8 +40,15 @@ class ModelSystem {
   const SimTK::MultibodySystem& system() const { return *system_; }
   SimTK::SimbodyMatterSubsystem& matter() { return matter_; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
-  SimTK::GeneralForceSubsystem& forces() { return forces_; }
-  const SimTK::Force::Gravity& gravity() const { return gravity_; }
+  // Every force of the model: gravity first, then what muscles and rig add.
+  ForceElements& forces() { return forces_; }
+  const ForceElements& forces() const { return forces_; }
+  // Gravity's body forces alone at a state realized to Position.
+  SimTK::Vector_<SimTK::SpatialVec> gravity_body_forces(const SimTK::State& state) const;
+  // A Simbody GeneralForceSubsystem, created on first use (before
+  // realize_topology), for checks against Simbody's own force elements. It is
+  // not safe to realize Dynamics from several threads once it exists.
+  SimTK::GeneralForceSubsystem& simbody_forces();
 
   SimTK::MobilizedBodyIndex mobod(int body) const { return mobods_.at(body); }
   const SimTK::MobilizedBody& mobilized_body(int body) const { return matter_.getMobilizedBody(mobod(body)); }
@@ -65,10 +78,12 @@ class ModelSystem {
   void lock_coordinates();
 
   model::Model model_;
+  CustomJointMobilizer custom_;
   std::unique_ptr<SimTK::MultibodySystem> system_;
   SimTK::SimbodyMatterSubsystem matter_;
-  SimTK::GeneralForceSubsystem forces_;
-  SimTK::Force::Gravity gravity_;
+  ForceElements forces_;
+  const GravityForce* gravity_ = nullptr;  // owned by forces_
+  std::unique_ptr<SimTK::GeneralForceSubsystem> simbody_forces_;
   std::vector<SimTK::MobilizedBodyIndex> mobods_;  // by model body index
   std::vector<CoordinateSlot> slots_;              // by model coordinate index
   std::vector<int> tree_order_;

@@ -66,53 +66,63 @@ void MuscleForces::set_srs_springs(State& state, const std::vector<muscle::SrsSp
   Value<Springs>::updDowncast(state.updDiscreteVariable(subsystem_, springs_)).upd() = springs;
 }
 
-MuscleOutput MuscleForces::compute(const State& state, int m, const path::WrappedPath& g, double* fiber_rate,
-                                   double* activation_rate) const {
+MuscleForces::Inputs MuscleForces::inputs(const State& state) const {
+  return {&Value<Vector>::downcast(state.getDiscreteVariable(subsystem_, activations_)).get(),
+          &Value<Springs>::downcast(state.getDiscreteVariable(subsystem_, springs_)).get(),
+          has_fiber_states() || has_activation_states() ? &state.getZ(subsystem_) : nullptr};
+}
+
+MuscleOutput MuscleForces::compute(const State& state, const Inputs& in, const multibody::BodySnapshot& bodies, int m,
+                                   const path::WrappedPath& g, double* fiber_rate, double* activation_rate) const {
   MuscleOutput out;
   out.length_m = g.length_m;
-  out.lengthening_speed_m_per_s = paths_[m].lengthening_speed(state, g);
+  out.lengthening_speed_m_per_s = paths_[m].lengthening_speed(state, bodies, g);
   const model::Muscle& muscle = system_.model().muscles[m];
   if (settings_.kind == MuscleKind::Srs) {
-    const muscle::SrsSpring& spring = Value<Springs>::downcast(state.getDiscreteVariable(subsystem_, springs_)).get()[m];
-    out.tension_N = muscle::srs_tension_N(spring, out.length_m, out.lengthening_speed_m_per_s);
+    out.tension_N = muscle::srs_tension_N((*in.springs)[m], out.length_m, out.lengthening_speed_m_per_s);
     return out;
   }
-  const double a = has_activation_states() ? state.getZ(subsystem_)[activation_states_ + m] : held_activation(state, m);
-  if (activation_rate) *activation_rate = muscle::activation_rate_per_s(muscle.thelen, a, held_activation(state, m));
-  out.hill = has_fiber_states()
-                 ? muscle::compliant_tendon_state(muscle.thelen, a, out.length_m, out.lengthening_speed_m_per_s,
-                                                  state.getZ(subsystem_)[fibers_ + m])
-                 : muscle::rigid_tendon_state(muscle.thelen, a, out.length_m, out.lengthening_speed_m_per_s);
+  const double a = has_activation_states() ? (*in.z)[activation_states_ + m] : (*in.held_activations)[m];
+  if (activation_rate) *activation_rate = muscle::activation_rate_per_s(muscle.thelen, a, (*in.held_activations)[m]);
+  out.hill = has_fiber_states() ? muscle::compliant_tendon_state(muscle.thelen, a, out.length_m,
+                                                                 out.lengthening_speed_m_per_s, (*in.z)[fibers_ + m])
+                                : muscle::rigid_tendon_state(muscle.thelen, a, out.length_m, out.lengthening_speed_m_per_s);
   if (fiber_rate) *fiber_rate = out.hill.fiber_velocity_m_per_s;
   out.tension_N = out.hill.tendon_force_N;
   return out;
 }
 
 MuscleOutput MuscleForces::output(const State& state, int muscle) const {
-  return compute(state, muscle, paths_[muscle].geometry(state), nullptr, nullptr);
+  const multibody::BodySnapshot bodies(system_.matter(), state, true);
+  path::WrappedPath g;
+  paths_[muscle].geometry_into(state, bodies, g);
+  return compute(state, inputs(state), bodies, muscle, g, nullptr, nullptr);
 }
 
 void MuscleForces::calcForce(const State& state, Vector_<SpatialVec>& body_forces, Vector_<Vec3>&,
                              Vector& mobility_forces) const {
-  Vector* zdot = has_fiber_states() || has_activation_states() ? &state.updZDot(subsystem_) : nullptr;
+  const Inputs in = inputs(state);
+  const multibody::BodySnapshot bodies(system_.matter(), state, true);
+  Vector* zdot = in.z ? &state.updZDot(subsystem_) : nullptr;
+  path::WrappedPath g;  // reused by every muscle
+  g.vertices.reserve(16);
   for (int m = 0; m < muscle_count(); ++m) {
-    if (!system_.model().muscles[m].applies_force) {
-      if (has_fiber_states()) (*zdot)[fibers_ + m] = 0.0;
-      if (has_activation_states()) (*zdot)[activation_states_ + m] = 0.0;
-      continue;
-    }
-    const path::WrappedPath g = paths_[m].geometry(state);
     double* fiber_rate = has_fiber_states() ? &(*zdot)[fibers_ + m] : nullptr;
     double* activation_rate = has_activation_states() ? &(*zdot)[activation_states_ + m] : nullptr;
-    const MuscleOutput out = compute(state, m, g, fiber_rate, activation_rate);
-    paths_[m].apply_tension(state, g, out.tension_N, body_forces, mobility_forces);
+    if (!system_.model().muscles[m].applies_force) {
+      if (fiber_rate) *fiber_rate = 0.0;
+      if (activation_rate) *activation_rate = 0.0;
+      continue;
+    }
+    paths_[m].geometry_into(state, bodies, g);
+    const MuscleOutput out = compute(state, in, bodies, m, g, fiber_rate, activation_rate);
+    paths_[m].apply_tension(state, bodies, g, out.tension_N, body_forces, mobility_forces);
   }
 }
 
 const MuscleForces* add_muscles(multibody::ModelSystem& system, MuscleForceSettings settings) {
   auto* muscles = new MuscleForces(system, settings);
-  Force::Custom(system.forces(), muscles);  // the force subsystem owns it
-  return muscles;
+  return system.forces().add(muscles);  // the force subsystem owns it
 }
 
 }  // namespace stancesweep::musculature

@@ -59,9 +59,16 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
   void realizeTopology(SimTK::State& state) const override;
 
  private:
+  // The State's inputs, read once per evaluation.
+  struct Inputs {
+    const SimTK::Vector* held_activations;        // set activations (excitations with activation dynamics)
+    const std::vector<muscle::SrsSpring>* springs;
+    const SimTK::Vector* z;                       // this element's continuous states, or null
+  };
+  Inputs inputs(const SimTK::State& state) const;
   // Tension and, for states with derivatives, the fibre and activation rates.
-  MuscleOutput compute(const SimTK::State& state, int muscle, const path::WrappedPath& g, double* fiber_rate,
-                       double* activation_rate) const;
+  MuscleOutput compute(const SimTK::State& state, const Inputs& in, const multibody::BodySnapshot& bodies, int muscle,
+                       const path::WrappedPath& g, double* fiber_rate, double* activation_rate) const;
   double held_activation(const SimTK::State& state, int muscle) const;
   bool has_fiber_states() const { return settings_.kind == MuscleKind::Hill && settings_.compliant_tendon; }
   bool has_activation_states() const { return settings_.kind == MuscleKind::Hill && settings_.activation_dynamics; }

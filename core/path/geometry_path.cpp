@@ -67,90 +67,100 @@ Vec3 MusclePath::station_derivative(const State& state, const CompiledPoint& p, 
   return p.X_BF.R() * d_location;
 }
 
-WrappedPath MusclePath::geometry(const State& state) const {
-  std::vector<PathVertex> active;
-  active.reserve(points_.size());
+void MusclePath::geometry_into(const State& state, const multibody::BodySnapshot& bodies, WrappedPath& out) const {
+  out.vertices.clear();
+  out.arc_length_m.clear();
+  out.length_m = 0.0;
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const CompiledPoint& p = points_[i];
     if (!is_active(state, p)) continue;
-    Vec3 station = station_of(state, p);
-    const MobilizedBody& mb = system_.matter().getMobilizedBody(p.mobod);
-    active.push_back({mb.getBodyTransform(state) * station, p.body, station, -1, int(i)});
+    const Vec3 station = station_of(state, p);
+    out.vertices.push_back({bodies.station_location(p.mobod, station), p.body, station, -1, int(i)});
   }
-  if (wraps_.empty()) {
-    WrappedPath g;
-    g.vertices = std::move(active);
-    for (std::size_t i = 0; i + 1 < g.vertices.size(); ++i) g.length_m += (g.vertices[i + 1].p_G - g.vertices[i].p_G).norm();
-    return g;
+  if (!wraps_.empty()) {
+    std::vector<WrapPose> poses;
+    poses.reserve(wraps_.size());
+    for (const CompiledWrap& w : wraps_) poses.push_back({bodies.X_GB[w.mobod] * w.X_BW});
+    const model::Model& m = system_.model();
+    out = apply_wraps(out.vertices, m, m.muscles[muscle_].path, poses);
+    return;
   }
-  std::vector<WrapPose> poses;
-  poses.reserve(wraps_.size());
-  for (const CompiledWrap& w : wraps_)
-    poses.push_back({system_.matter().getMobilizedBody(w.mobod).getBodyTransform(state) * w.X_BW});
-  const model::Model& m = system_.model();
-  return apply_wraps(active, m, m.muscles[muscle_].path, poses);
+  for (std::size_t i = 0; i + 1 < out.vertices.size(); ++i)
+    out.length_m += (out.vertices[i + 1].p_G - out.vertices[i].p_G).norm();
+}
+
+WrappedPath MusclePath::geometry(const State& state) const {
+  WrappedPath g;
+  geometry_into(state, multibody::BodySnapshot(system_.matter(), state, false), g);
+  return g;
 }
 
 bool MusclePath::fixed_to_its_body(const PathVertex& v) const {
   return v.source_point < 0 || points_[v.source_point].kind != model::PathPoint::Kind::Moving;
 }
 
-std::vector<Vec3> MusclePath::segment_directions(const WrappedPath& g) const {
-  std::vector<Vec3> e(g.vertices.empty() ? 0 : g.vertices.size() - 1, Vec3(0));
-  for (std::size_t i = 0; i + 1 < g.vertices.size(); ++i) {
-    const PathVertex& a = g.vertices[i];
-    const PathVertex& b = g.vertices[i + 1];
-    if (is_arc(a, b)) continue;
-    // Two points fixed to one body neither lengthen nor load the path (OpenSim
-    // skips them too: with its measured tangent points they would add a couple).
-    if (a.body == b.body && fixed_to_its_body(a) && fixed_to_its_body(b)) continue;
-    Vec3 d = g.vertices[i + 1].p_G - g.vertices[i].p_G;
-    double n = d.norm();
-    if (n > 0.0) e[i] = d / n;
-  }
-  return e;
+Vec3 MusclePath::segment_direction(const WrappedPath& g, std::size_t i) const {
+  const PathVertex& a = g.vertices[i];
+  const PathVertex& b = g.vertices[i + 1];
+  if (is_arc(a, b)) return Vec3(0);
+  // Two points fixed to one body neither lengthen nor load the path (OpenSim
+  // skips them too: with its measured tangent points they would add a couple).
+  if (a.body == b.body && fixed_to_its_body(a) && fixed_to_its_body(b)) return Vec3(0);
+  const Vec3 d = b.p_G - a.p_G;
+  const double n = d.norm();
+  return n > 0.0 ? d / n : Vec3(0);
 }
 
-Vec3 MusclePath::vertex_velocity(const State& state, const PathVertex& v) const {
-  const MobilizedBody& mb = system_.matter().getMobilizedBody(system_.mobod(v.body));
-  Vec3 velocity = mb.findStationVelocityInGround(state, v.p_B);
+Vec3 MusclePath::vertex_velocity(const State& state, const multibody::BodySnapshot& bodies, const PathVertex& v) const {
+  const MobilizedBodyIndex b = system_.mobod(v.body);
+  Vec3 velocity = bodies.station_velocity(b, v.p_B);
   if (v.source_point < 0) return velocity;
   // A moving point also slides on its body as its coordinates change.
   const CompiledPoint& p = points_[v.source_point];
-  const Rotation& R_GB = mb.getBodyRotation(state);
+  const Rotation& R_GB = bodies.X_GB[b].R();
   for (int c : p.driving) velocity += R_GB * station_derivative(state, p, c) * system_.u(state, c);
   return velocity;
 }
 
-double MusclePath::lengthening_speed(const State& state, const WrappedPath& g) const {
-  std::vector<Vec3> e = segment_directions(g);
+double MusclePath::lengthening_speed(const State& state, const multibody::BodySnapshot& bodies,
+                                     const WrappedPath& g) const {
   double speed = 0.0;
-  for (std::size_t i = 0; i < e.size(); ++i) {
-    if (e[i] == Vec3(0)) continue;
-    speed += ~e[i] * (vertex_velocity(state, g.vertices[i + 1]) - vertex_velocity(state, g.vertices[i]));
+  for (std::size_t i = 0; i + 1 < g.vertices.size(); ++i) {
+    const Vec3 e = segment_direction(g, i);
+    if (e == Vec3(0)) continue;
+    speed += ~e * (vertex_velocity(state, bodies, g.vertices[i + 1]) - vertex_velocity(state, bodies, g.vertices[i]));
   }
   return speed;
 }
 
-void MusclePath::apply_tension(const State& state, const WrappedPath& g, double tension_N,
-                               Vector_<SpatialVec>& body_forces, Vector& mobility_forces) const {
-  std::vector<Vec3> e = segment_directions(g);
-  // Net force of the path on each vertex: pulled toward both neighbours.
-  std::vector<Vec3> force(g.vertices.size(), Vec3(0));
-  for (std::size_t i = 0; i < e.size(); ++i) {
-    force[i] += tension_N * e[i];
-    force[i + 1] -= tension_N * e[i];
-  }
+double MusclePath::lengthening_speed(const State& state, const WrappedPath& g) const {
+  return lengthening_speed(state, multibody::BodySnapshot(system_.matter(), state, true), g);
+}
+
+void MusclePath::apply_tension(const State& state, const multibody::BodySnapshot& bodies, const WrappedPath& g,
+                               double tension_N, Vector_<SpatialVec>& body_forces, Vector& mobility_forces) const {
+  // Each vertex is pulled toward both of its neighbours.
+  Vec3 incoming(0);  // tension times the direction of the segment ending here
   for (std::size_t i = 0; i < g.vertices.size(); ++i) {
+    const Vec3 outgoing = i + 1 < g.vertices.size() ? tension_N * segment_direction(g, i) : Vec3(0);
+    const Vec3 force = outgoing - incoming;
+    incoming = outgoing;
+    if (force == Vec3(0)) continue;
     const PathVertex& v = g.vertices[i];
-    const MobilizedBody& mb = system_.matter().getMobilizedBody(system_.mobod(v.body));
-    mb.applyForceToBodyPoint(state, v.p_B, force[i], body_forces);
+    const MobilizedBodyIndex b = system_.mobod(v.body);
+    bodies.apply_force(b, v.p_B, force, body_forces);
     if (v.source_point < 0) continue;
     // Generalized force on a moving point's own coordinates: F . R_GB d(station)/dq.
     const CompiledPoint& p = points_[v.source_point];
-    const Rotation& R_GB = mb.getBodyRotation(state);
-    for (int c : p.driving) mobility_forces[system_.u_index(state, c)] += ~force[i] * (R_GB * station_derivative(state, p, c));
+    for (int c : p.driving)
+      mobility_forces[system_.u_index(state, c)] += ~force * (bodies.X_GB[b].R() * station_derivative(state, p, c));
   }
+}
+
+void MusclePath::apply_tension(const State& state, const WrappedPath& g, double tension_N,
+                               Vector_<SpatialVec>& body_forces, Vector& mobility_forces) const {
+  apply_tension(state, multibody::BodySnapshot(system_.matter(), state, false), g, tension_N, body_forces,
+                mobility_forces);
 }
 
 Vector MusclePath::moment_arms(const State& state, const WrappedPath& g) const {

@@ -11,6 +11,7 @@
 
 #include "core/common/simbody.h"
 #include "core/model/functions.h"
+#include "core/multibody/body_snapshot.h"
 #include "core/multibody/model_system.h"
 #include "core/path/wrapping.h"
 
@@ -35,6 +36,15 @@ class MusclePath {
   // (indexed by u) on the coordinates that move them.
   void apply_tension(const SimTK::State& state, const WrappedPath& geometry, double tension_N,
                      SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector& mobility_forces) const;
+
+  // The same three on a snapshot of the bodies taken from `state` (the force
+  // element's hot path). geometry_into reuses `out`'s storage.
+  void geometry_into(const SimTK::State& state, const multibody::BodySnapshot& bodies, WrappedPath& out) const;
+  double lengthening_speed(const SimTK::State& state, const multibody::BodySnapshot& bodies,
+                           const WrappedPath& geometry) const;
+  void apply_tension(const SimTK::State& state, const multibody::BodySnapshot& bodies, const WrappedPath& geometry,
+                     double tension_N, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                     SimTK::Vector& mobility_forces) const;
 
   // Generalized forces of a unit tension, indexed by u: the moment arms (m or
   // dimensionless for translational coordinates) about every coordinate.
@@ -70,10 +80,12 @@ class MusclePath {
   SimTK::Vec3 station_of(const SimTK::State& state, const CompiledPoint& p) const;
   // d(station in its body frame)/d(q_c) for a moving point's coordinate c.
   SimTK::Vec3 station_derivative(const SimTK::State& state, const CompiledPoint& p, int coordinate) const;
-  SimTK::Vec3 vertex_velocity(const SimTK::State& state, const PathVertex& v) const;
+  SimTK::Vec3 vertex_velocity(const SimTK::State& state, const multibody::BodySnapshot& bodies,
+                              const PathVertex& v) const;
   bool fixed_to_its_body(const PathVertex& v) const;  // not a moving path point
-  // Unit vectors along each straight segment (zero for an arc between tangent points).
-  std::vector<SimTK::Vec3> segment_directions(const WrappedPath& g) const;
+  // Unit vector along the straight segment from vertex i to i + 1; zero for an
+  // arc between tangent points and for two points fixed to one body.
+  SimTK::Vec3 segment_direction(const WrappedPath& g, std::size_t i) const;
 
   const multibody::ModelSystem& system_;
   int muscle_;

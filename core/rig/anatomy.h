@@ -15,8 +15,12 @@ struct Anatomy {
   // Flexion coordinates of the joints whose stiffness is reported (both legs).
   std::vector<std::string> hip_flexion{"hip_flexion_r", "hip_flexion_l"};
   std::vector<std::string> ankle_flexion{"ankle_angle_r", "ankle_angle_l"};
-  // Bodies that must not be below the platform: the pelvis is the free root.
-  std::string root_body = "pelvis";
+  // The free root's coordinates the standing equilibrium solves or sets.
+  std::string pelvis_height = "pelvis_ty";
+  std::string pelvis_tilt = "pelvis_tilt";  // sagittal pitch
+  std::string pelvis_list = "pelvis_list";  // frontal roll
+  std::string pelvis_forward = "pelvis_tx";
+  std::string pelvis_lateral = "pelvis_tz";
 };
 
 }  // namespace stancesweep::rig

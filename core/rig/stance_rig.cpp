@@ -4,6 +4,7 @@
 
 #include "core/common/input_error.h"
 #include "core/common/smooth_step.h"
+#include "core/forces/bushing.h"
 #include "core/forces/coordinate_limit.h"
 #include "core/multibody/joint_transform.h"
 
@@ -79,10 +80,9 @@ void add_bushing(multibody::ModelSystem& ms, const std::string& joint_name, cons
   auto v6 = [](const std::array<double, 3>& rot, const std::array<double, 3>& trans) {
     return Vec6(rot[0], rot[1], rot[2], trans[0], trans[1], trans[2]);
   };
-  Force::LinearBushing(ms.forces(), ms.matter().updMobilizedBody(ms.mobod(joint.parent_body)), X_PF,
-                       ms.matter().updMobilizedBody(ms.mobod(joint.child_body)), X_C2,
-                       v6(b.rotational_stiffness_Nm_per_rad, b.translational_stiffness_N_per_m),
-                       v6(b.rotational_damping_Nms_per_rad, b.translational_damping_Ns_per_m));
+  ms.forces().add(new forces::Bushing(ms.matter(), ms.mobod(joint.parent_body), X_PF, ms.mobod(joint.child_body), X_C2,
+                                      {v6(b.rotational_stiffness_Nm_per_rad, b.translational_stiffness_N_per_m),
+                                       v6(b.rotational_damping_Nms_per_rad, b.translational_damping_Ns_per_m)}));
 }
 
 void add_limit(multibody::ModelSystem& ms, const std::string& coordinate, const LimitSpec& l) {
@@ -92,7 +92,7 @@ void add_limit(multibody::ModelSystem& ms, const std::string& coordinate, const 
   forces::CoordinateLimitParameters p{w * l.upper_limit_deg, w * l.lower_limit_deg, l.upper_stiffness_Nm_per_deg / w,
                                       l.lower_stiffness_Nm_per_deg / w, l.damping_Nms_per_deg / w, w * l.transition_deg};
   const multibody::CoordinateSlot& slot = ms.slot(c);
-  Force::Custom(ms.forces(), new forces::CoordinateLimit(ms.matter(), slot.mobod, slot.mobility, p));
+  ms.forces().add(new forces::CoordinateLimit(ms.matter(), slot.mobod, slot.mobility, p));
 }
 
 }  // namespace
@@ -134,8 +134,7 @@ StanceRig add_stance_rig(multibody::ModelSystem& ms, const RigSection& settings,
   // Inside the half-space is below the platform's top surface: local x -> ground -y.
   auto* contact = new forces::SpherePlaneContact(ms.matter(), rig.platform, Transform(Rotation(-Pi / 2, ZAxis)),
                                                  foot_spheres(ms, c, posture), hc);
-  Force::Custom(ms.forces(), contact);
-  rig.contact = contact;
+  rig.contact = ms.forces().add(contact);
   if (settings.knee_bushing.enabled)
     for (const std::string& j : anatomy.knee_joints) add_bushing(ms, j, settings.knee_bushing, posture);
   if (settings.back_bushing.enabled) add_bushing(ms, anatomy.back_joint, settings.back_bushing, posture);

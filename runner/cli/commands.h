@@ -11,6 +11,7 @@ using Action = std::function<int()>;
 void add_model_info_command(CLI::App& app, Action& action);
 void add_status_command(CLI::App& app, Action& action);
 void add_query_command(CLI::App& app, Action& action);
+void add_stiffness_command(CLI::App& app, Action& action);
 void add_validate_command(CLI::App& app, Action& action);
 
 }  // namespace stancesweep::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   cli::add_model_info_command(app, action);
   cli::add_status_command(app, action);
   cli::add_query_command(app, action);
+  cli::add_stiffness_command(app, action);
   cli::add_validate_command(app, action);
 
   try {

@@ -1,1 +1,1 @@
-ss_add_test(test_forces SOURCES sphere_plane_contact_test.cpp coordinate_limit_test.cpp LIBS ss_forces)
+ss_add_test(test_forces SOURCES sphere_plane_contact_test.cpp coordinate_limit_test.cpp bushing_test.cpp LIBS ss_forces)

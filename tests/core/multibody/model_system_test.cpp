@@ -85,3 +85,82 @@ TEST(JointTransform, EqualsSimbodysMobilizerTransformsAndBodyPoses) {
 
 }  // namespace
 }  // namespace stancesweep::multibody
+
+namespace stancesweep::multibody {
+namespace {
+
+// Our CustomJoint mobilizer and Simbody's FunctionBased compute the same motion:
+// positions, velocities and the accelerations from random applied forces.
+TEST(SpatialTransformMobilizer, EqualsFunctionBased) {
+  model::Model m = model::read_osim_file(test::reference_model("gait2354_simbody.osim"));
+  ModelSystem ours(m), theirs(m, CustomJointMobilizer::FunctionBased);
+  ours.realize_topology();
+  theirs.realize_topology();
+  SimTK::Random::Uniform random(-1.0, 1.0);
+  random.setSeed(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    SimTK::State a = ours.default_state(), b = theirs.default_state();
+    for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
+      double q = random.getValue(), u = 3 * random.getValue();
+      ours.set_q(a, int(c), q);
+      theirs.set_q(b, int(c), q);
+      ours.set_u(a, int(c), u);
+      theirs.set_u(b, int(c), u);
+    }
+    ours.system().realize(a, SimTK::Stage::Acceleration);
+    theirs.system().realize(b, SimTK::Stage::Acceleration);
+    for (std::size_t body = 1; body < m.bodies.size(); ++body) {
+      const SimTK::MobilizedBody& ma = ours.mobilized_body(int(body));
+      const SimTK::MobilizedBody& mb = theirs.mobilized_body(int(body));
+      // Same formulas evaluated in a different order: 1e-12 on O(1) quantities.
+      EXPECT_LT((ma.getBodyOriginLocation(a) - mb.getBodyOriginLocation(b)).norm(), 1e-12);
+      EXPECT_LT((ma.getBodyVelocity(a)[0] - mb.getBodyVelocity(b)[0]).norm(), 1e-12);
+      EXPECT_LT((ma.getBodyVelocity(a)[1] - mb.getBodyVelocity(b)[1]).norm(), 1e-12);
+      EXPECT_LT((ma.getBodyAcceleration(a)[0] - mb.getBodyAcceleration(b)[0]).norm(), 1e-9);
+      EXPECT_LT((ma.getBodyAcceleration(a)[1] - mb.getBodyAcceleration(b)[1]).norm(), 1e-9);
+    }
+    for (std::size_t c = 0; c < m.coordinates.size(); ++c)
+      EXPECT_NEAR(a.getUDot()[ours.u_index(a, int(c))], b.getUDot()[theirs.u_index(b, int(c))],
+                  1e-9 * std::max(1.0, std::abs(b.getUDot()[theirs.u_index(b, int(c))])));
+  }
+}
+
+}  // namespace
+}  // namespace stancesweep::multibody
+
+namespace stancesweep::multibody {
+namespace {
+
+// A state moved to new coordinates must give exactly what a fresh state there
+// gives: cached position and velocity quantities are never stale.
+TEST(SpatialTransformMobilizer, CachesFollowTheState) {
+  model::Model m = model::read_osim_file(test::reference_model("gait2354_simbody.osim"));
+  ModelSystem ms(m);
+  ms.realize_topology();
+  auto set = [&](SimTK::State& s, double q, double u) {
+    for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
+      ms.set_q(s, int(c), q * std::sin(double(c + 1)));
+      ms.set_u(s, int(c), u * std::cos(double(c + 1)));
+    }
+  };
+  SimTK::State reused = ms.default_state();
+  set(reused, 0.3, 2.0);
+  ms.system().realize(reused, SimTK::Stage::Acceleration);
+  set(reused, -0.2, -1.0);
+  ms.system().realize(reused, SimTK::Stage::Acceleration);
+  SimTK::State fresh = ms.default_state();
+  set(fresh, -0.2, -1.0);
+  ms.system().realize(fresh, SimTK::Stage::Acceleration);
+  for (int i = 0; i < fresh.getNU(); ++i) EXPECT_EQ(reused.getUDot()[i], fresh.getUDot()[i]) << i;
+  // Only the speeds change: velocity-level caches must follow too.
+  for (std::size_t c = 0; c < m.coordinates.size(); ++c) ms.set_u(reused, int(c), 0.7);
+  ms.system().realize(reused, SimTK::Stage::Acceleration);
+  SimTK::State fresh2 = ms.default_state();
+  set(fresh2, -0.2, -1.0);
+  for (std::size_t c = 0; c < m.coordinates.size(); ++c) ms.set_u(fresh2, int(c), 0.7);
+  ms.system().realize(fresh2, SimTK::Stage::Acceleration);
+  for (int i = 0; i < fresh2.getNU(); ++i) EXPECT_EQ(reused.getUDot()[i], fresh2.getUDot()[i]) << i;
+}
+
+}  // namespace
+}  // namespace stancesweep::multibody

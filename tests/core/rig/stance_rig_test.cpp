@@ -76,7 +76,7 @@ TEST(StanceRig, BushingsAndLimitsAreNeutralAtThePosture) {
   f.ms.matter().multiplyBySystemJacobianTranspose(s, f.ms.system().getRigidBodyForces(s, SimTK::Stage::Dynamics), generalized);
   generalized += f.ms.system().getMobilityForces(s, SimTK::Stage::Dynamics);
   SimTK::Vector gravity_only;
-  f.ms.matter().multiplyBySystemJacobianTranspose(s, f.ms.gravity().getBodyForces(s), gravity_only);
+  f.ms.matter().multiplyBySystemJacobianTranspose(s, f.ms.gravity_body_forces(s), gravity_only);
   for (const char* c : {"knee_angle_r", "knee_angle_l", "lumbar_extension", "lumbar_bending", "lumbar_rotation"}) {
     int u = f.ms.u_index(s, *f.ms.model().find_coordinate(c));
     EXPECT_NEAR(generalized[u], gravity_only[u], 1e-9) << c;  // no bushing or limit torque at the posture
@@ -88,7 +88,7 @@ TEST(StanceRig, BushingsAndLimitsAreNeutralAtThePosture) {
   f.ms.system().realize(bent, SimTK::Stage::Dynamics);
   SimTK::Vector g_bent, gravity_bent;
   f.ms.matter().multiplyBySystemJacobianTranspose(bent, f.ms.system().getRigidBodyForces(bent, SimTK::Stage::Dynamics), g_bent);
-  f.ms.matter().multiplyBySystemJacobianTranspose(bent, f.ms.gravity().getBodyForces(bent), gravity_bent);
+  f.ms.matter().multiplyBySystemJacobianTranspose(bent, f.ms.gravity_body_forces(bent), gravity_bent);
   int u = f.ms.u_index(bent, knee);
   EXPECT_GT(g_bent[u] - gravity_bent[u], 0.0);  // pushes knee_angle back up toward the posture
 }

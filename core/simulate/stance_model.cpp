@@ -1,0 +1,74 @@
+#include "core/simulate/stance_model.h"
+
+namespace stancesweep::simulate {
+
+using namespace SimTK;
+
+namespace {
+
+// Ends the simulation the first time the COM's projection leaves the base of
+// support (the witness goes from positive to negative).
+class FallDetector : public TriggeredEventHandler {
+ public:
+  // Simbody measures the localisation window in units of the system's time scale.
+  FallDetector(const StanceModel& model, double window_s, double time_scale_s)
+      : TriggeredEventHandler(Stage::Position), model_(model) {
+    getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    getTriggerInfo().setTriggerOnFallingSignTransition(true);
+    getTriggerInfo().setRequiredLocalizationTimeWindow(window_s / time_scale_s);
+  }
+  Real getValue(const State& state) const override { return model_.balance_margin(state); }
+  void handleEvent(State&, Real, bool& should_terminate) const override { should_terminate = true; }
+
+ private:
+  const StanceModel& model_;
+};
+
+}  // namespace
+
+StanceModel::StanceModel(const model::Model& model, const StanceModelSettings& settings)
+    : settings_(settings), system_(std::make_unique<multibody::ModelSystem>(model)) {
+  rig_ = rig::add_stance_rig(*system_, settings_.rig, settings_.anatomy, settings_.perturbation_duration_s,
+                             settings_.posture);
+  muscles_ = musculature::add_muscles(*system_, settings_.muscles);
+  MultibodySystem& mbs = system_->system();
+  mbs.addEventHandler(new FallDetector(*this, settings_.fall_time_window_s, mbs.getDefaultTimeScale()));  // owned by the system
+  system_->realize_topology();
+  mass_kg_ = system_->model().total_mass();
+}
+
+Vec3 StanceModel::com(const State& state) const {
+  Vec3 weighted(0);
+  const model::Model& m = system_->model();
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+    const MobilizedBody& mb = system_->mobilized_body(int(b));
+    weighted += m.bodies[b].mass * mb.findStationLocationInGround(state, mb.getBodyMassCenterStation(state));
+  }
+  return weighted / mass_kg_;
+}
+
+Vec3 StanceModel::com_velocity(const State& state) const {
+  Vec3 weighted(0);
+  const model::Model& m = system_->model();
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+    const MobilizedBody& mb = system_->mobilized_body(int(b));
+    weighted += m.bodies[b].mass * mb.findStationVelocityInGround(state, mb.getBodyMassCenterStation(state));
+  }
+  return weighted / mass_kg_;
+}
+
+std::vector<Point2> StanceModel::base_of_support(const State& state) const {
+  std::vector<Point2> feet;
+  for (const forces::ContactSphere& s : rig_.contact->spheres()) {
+    const Vec3 c = system_->matter().getMobilizedBody(s.mobod).getBodyTransform(state) * s.center_B;
+    feet.push_back({c[0], c[2]});
+  }
+  return convex_hull(std::move(feet));
+}
+
+double StanceModel::balance_margin(const State& state) const {
+  const Vec3 c = com(state);
+  return signed_distance_to_hull(base_of_support(state), {c[0], c[2]});
+}
+
+}  // namespace stancesweep::simulate

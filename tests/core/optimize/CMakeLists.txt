@@ -1,0 +1,1 @@
+ss_add_test(test_optimize SOURCES standing_equilibrium_test.cpp LIBS ss_optimize)
