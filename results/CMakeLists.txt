@@ -8,3 +8,5 @@ add_library(ss_results STATIC
   query/select.cpp query/format.cpp)
 target_link_libraries(ss_results PUBLIC ss_common stancesweep_flags
                       PRIVATE stancesweep_hdf5 fmt::fmt nlohmann_json::nlohmann_json)
+
+add_subdirectory(report)

@@ -7,13 +7,26 @@ add_library(ss_spec STATIC spec/sweep_spec.cpp spec/axis.cpp spec/did_you_mean.c
             plan/plan.cpp)
 target_link_libraries(ss_spec PUBLIC ss_model stancesweep_flags tomlplusplus::tomlplusplus PRIVATE fmt::fmt PkgConfig::LIBCRYPTO)
 
+# The physics behind runner/physics.h: the dry stand-in and the real one.
+add_library(ss_physics STATIC dry_physics.cpp stance_physics.cpp)
+target_link_libraries(ss_physics PUBLIC ss_spec PRIVATE fmt::fmt)
+
+# Execution of a sweep on oneTBB (flow graph, one writer thread), resumption and progress.
+add_library(ss_execute STATIC execute/study_definition.cpp execute/work.cpp execute/result_writer.cpp execute/progress.cpp
+            execute/executor.cpp execute/tsan_handoff.cpp execute/interrupt.cpp execute/stored_study.cpp execute/simulation_json.cpp)
+target_link_libraries(ss_execute PUBLIC ss_spec ss_results TBB::tbb nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog fmt::fmt)
+
 add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/json_inputs.cpp cli/model_info.cpp cli/validate.cpp)
 target_sources(ss_cli PRIVATE cli/status.cpp cli/query.cpp)
 target_link_libraries(ss_cli PUBLIC ss_results)
+target_sources(ss_cli PRIVATE cli/run.cpp)
+target_link_libraries(ss_cli PUBLIC ss_execute ss_physics)
 
 target_link_libraries(ss_cli PUBLIC ss_spec ss_path)
 target_sources(ss_cli PRIVATE cli/stiffness.cpp)
 target_link_libraries(ss_cli PUBLIC ss_stiffness)
+target_sources(ss_cli PRIVATE cli/report.cpp)
+target_link_libraries(ss_cli PUBLIC ss_report ss_rig)
 target_link_libraries(ss_cli PUBLIC ss_model stancesweep_flags CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE stancesweep_simbody PkgConfig::IPOPT TBB::tbb stancesweep_hdf5)
 

@@ -45,6 +45,8 @@ struct TaskOutcome {
 class Physics {
  public:
   virtual ~Physics() = default;
+  // muscle_names lists every muscle, in the order of LevelOutcome::activations,
+  // whether or not muscle_forces are recorded.
   virtual const simulate::TrajectoryLayout& layout() const = 0;
   // Both may be called from many threads at once; they share nothing mutable.
   virtual LevelOutcome optimise(const plan::Level& level) const = 0;
@@ -54,6 +56,13 @@ class Physics {
 
 // Deterministic, nearly free stand-in physics: outcomes are functions of the
 // inputs' ids only. For runner tests and the scheduling benchmark.
+// Settings from the environment (docs/running.md): STANCESWEEP_DRY_LEVEL_COST_US and
+// STANCESWEEP_DRY_TASK_COST_US (wall-clock cost of each call, default 0),
+// STANCESWEEP_DRY_FAIL_LEVELS (comma-separated level ids that fail) and
+// STANCESWEEP_DRY_FAIL_DISPLACEMENTS (comma-separated displacements in m whose tasks fail).
 std::unique_ptr<Physics> make_dry_physics(const spec::SweepSpec& spec, const plan::Plan& plan);
+
+// The real physics (core/): model import, static optimisation, forward simulation.
+std::unique_ptr<Physics> make_stance_physics(const spec::SweepSpec& spec, const plan::Plan& plan);
 
 }  // namespace stancesweep::runner

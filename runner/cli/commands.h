@@ -11,7 +11,13 @@ using Action = std::function<int()>;
 void add_model_info_command(CLI::App& app, Action& action);
 void add_status_command(CLI::App& app, Action& action);
 void add_query_command(CLI::App& app, Action& action);
+void add_report_command(CLI::App& app, Action& action);
 void add_stiffness_command(CLI::App& app, Action& action);
 void add_validate_command(CLI::App& app, Action& action);
+// runner/cli/run.cpp
+void add_run_command(CLI::App& app, Action& action);
+void add_optimize_command(CLI::App& app, Action& action);
+void add_resume_command(CLI::App& app, Action& action);
+void add_simulate_command(CLI::App& app, Action& action);
 
 }  // namespace stancesweep::cli

@@ -25,8 +25,13 @@ int main(int argc, char** argv) {
   cli::add_model_info_command(app, action);
   cli::add_status_command(app, action);
   cli::add_query_command(app, action);
+  cli::add_report_command(app, action);
   cli::add_stiffness_command(app, action);
   cli::add_validate_command(app, action);
+  cli::add_run_command(app, action);
+  cli::add_optimize_command(app, action);
+  cli::add_resume_command(app, action);
+  cli::add_simulate_command(app, action);
 
   try {
     app.parse(argc, argv);

@@ -15,3 +15,5 @@ ss_add_test(test_results_cli SOURCES store_cli_test.cpp LIBS ss_results_test_fix
 ss_add_test(test_results_store_concurrency SOURCES store_concurrency_test.cpp LIBS ss_results_test_fixture Threads::Threads
             LABELS concurrency)
 ss_add_test(test_results_layout_doc SOURCES layout_doc_test.cpp LIBS ss_results_test_fixture stancesweep_hdf5)
+
+add_subdirectory(report)

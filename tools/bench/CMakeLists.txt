@@ -4,3 +4,9 @@ find_package(benchmark CONFIG REQUIRED)
 # Commit rate of the results store: build/tools/bench/store_commit_bench
 add_executable(store_commit_bench store_commit_bench.cpp)
 target_link_libraries(store_commit_bench PRIVATE ss_results benchmark::benchmark fmt::fmt)
+
+# Tasks per second of the runner and its writer with the dry physics: build/tools/bench/scheduler_bench
+add_executable(scheduler_bench scheduler_bench.cpp)
+target_link_libraries(scheduler_bench PRIVATE ss_execute ss_physics benchmark::benchmark fmt::fmt spdlog::spdlog)
+target_compile_definitions(scheduler_bench PRIVATE STANCESWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+

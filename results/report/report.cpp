@@ -1,0 +1,150 @@
+#include "results/report/report.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/common/input_error.h"
+#include "results/durable_file.h"
+#include "results/report/html_page.h"
+
+namespace stancesweep::results::report {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json number(double v) {
+  return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
+}
+
+ordered_json series_json(const PlotSeries& s) {
+  ordered_json points = ordered_json::array();
+  for (const PlotPoint& p : s.points) points.push_back({number(p.x), number(p.y)});
+  ordered_json out = {{"key", s.key}, {"label", s.label}, {"points", std::move(points)}};
+  if (!s.task_ids.empty()) out["task_ids"] = s.task_ids;
+  return out;
+}
+
+ordered_json plot_json(const LinePlot& plot) {
+  ordered_json series = ordered_json::array(), references = ordered_json::array();
+  for (const PlotSeries& s : plot.series) series.push_back(series_json(s));
+  for (const ReferenceLine& r : plot.references)
+    references.push_back(
+        {{"axis", r.axis == ReferenceLine::Axis::Horizontal ? "horizontal" : "vertical"}, {"value", number(r.value)}, {"label", r.label}});
+  return {{"title", plot.title},
+          {"x_label", plot.x_label},
+          {"y_label", plot.y_label},
+          {"series", std::move(series)},
+          {"references", std::move(references)},
+          {"note", plot.note}};
+}
+
+ordered_json counts_json(const StageCounts& c) {
+  return {{"total", c.total}, {"done", c.done}, {"pending", c.pending}, {"failed", c.failed}};
+}
+
+ordered_json groups_json(const MuscleGroupsInfo& info) {
+  ordered_json groups = ordered_json::array();
+  for (const MuscleGroup& g : info.groups)
+    groups.push_back({{"key", g.key()}, {"joint", g.joint}, {"action", g.action}, {"muscles", g.muscles}});
+  return {{"model_file", info.model_file},
+          {"posture", info.posture},
+          {"unavailable", info.unavailable},
+          {"warning", info.warning},
+          {"groups", std::move(groups)}};
+}
+
+ordered_json balance_json(const BalanceTask& b) {
+  if (!b.task) return nullptr;
+  const TaskDefinition& d = b.task->definition;
+  return {{"task_id", d.task_id},
+          {"config_id", d.config_id},
+          {"displacement_m", d.displacement_m},
+          {"chosen_because", b.chosen_because},
+          {"samples", b.trajectory.samples}};
+}
+
+// Writes `text` to a temporary file beside `path` and renames it over `path`.
+void replace_file(const std::string& path, const std::string& text) {
+  std::string temp = sibling_temp_path(path, "writing");
+  std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  std::error_code ignored;
+  if (!out) {
+    std::string reason = std::strerror(errno);
+    std::filesystem::remove(temp, ignored);
+    throw InputError({path, 0, {}}, "cannot write the report: " + reason);
+  }
+  try {
+    rename_replacing(temp, path);
+  } catch (const InputError&) {
+    std::filesystem::remove(temp, ignored);
+    throw;
+  }
+}
+
+}  // namespace
+
+Report build_report(const Store& store, ReportOptions options) {
+  Report r;
+  r.study = read_study_view(store);
+  r.balance = choose_balance_task(store, r.study, options.balance_task_id);
+  r.muscle_groups = std::move(options.muscle_groups);
+  r.generator_version = std::move(options.generator_version);
+  r.figures = {stability_figure(r.study),       overall_figure(r.study),
+               activation_figure(r.study),      group_force_figure(r.study, r.muscle_groups),
+               joint_stiffness_figure(r.study), balance_figure(r.study, r.balance)};
+  return r;
+}
+
+std::string report_data_json(const Report& report) {
+  ordered_json figures = ordered_json::array(), plots = ordered_json::object();
+  for (const Figure& f : report.figures) {
+    ordered_json panel_ids = ordered_json::array();
+    for (const LinePlot& p : f.panels) {
+      panel_ids.push_back(p.id);
+      plots[p.id] = plot_json(p);
+    }
+    figures.push_back({{"id", f.id}, {"panels", std::move(panel_ids)}});
+  }
+  const StudyView& s = report.study;
+  ordered_json data = {{"format", "stancesweep-report-data"},
+                       {"version", 1},
+                       {"generator_version", report.generator_version},
+                       {"store",
+                        {{"path", s.store_path},
+                         {"spec_sha256", s.definition.provenance.spec_sha256},
+                         {"partial", s.partial()},
+                         {"levels", counts_json(s.level_counts)},
+                         {"tasks", counts_json(s.task_counts)}}},
+                       {"figures", std::move(figures)},
+                       {"plots", std::move(plots)},
+                       {"muscle_groups", groups_json(report.muscle_groups)},
+                       {"balance_task", balance_json(report.balance)}};
+  return data.dump();
+}
+
+void write_report_html(const Report& report, const std::string& path) {
+  replace_file(path, render_html(report));
+}
+
+std::vector<std::string> write_report_svgs(const Report& report, const std::string& folder) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) throw InputError({folder, 0, "-o"}, "cannot create the folder for the SVG files: " + error.message());
+  std::vector<std::string> written;
+  for (const Figure& f : report.figures)
+    for (const LinePlot& p : f.panels) {
+      std::string path = (std::filesystem::path(folder) / (p.id + ".svg")).string();
+      replace_file(path, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + render_line_plot(p) + "\n");
+      written.push_back(path);
+    }
+  return written;
+}
+
+}  // namespace stancesweep::results::report

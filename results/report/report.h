@@ -1,0 +1,45 @@
+#pragma once
+// The study report (docs/report.md): every figure of shared/docs/method.md 8
+// built from a store, as one self-contained HTML page (inline SVG and CSS, the
+// plotted numbers embedded as JSON) or as one SVG file per plot.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "results/report/balance.h"
+#include "results/report/muscle_groups.h"
+#include "results/report/study_plots.h"
+#include "results/report/study_view.h"
+
+namespace stancesweep::results::report {
+
+struct ReportOptions {
+  std::optional<std::int64_t> balance_task_id;  // unset: the first task that fell
+  MuscleGroupsInfo muscle_groups;               // computed by the caller, which knows the model
+  std::string generator_version;                // of the stancesweep writing the report
+};
+
+struct Report {
+  StudyView study;
+  MuscleGroupsInfo muscle_groups;
+  BalanceTask balance;
+  std::vector<Figure> figures;  // in page order
+  std::string generator_version;
+};
+
+// Reads the store once; InputError for a bad --task (balance.h).
+Report build_report(const Store& store, ReportOptions options);
+
+// The plotted data: every plot's series and points (NaN as null), the muscle
+// groups and the task of the balance figure, as the page embeds it.
+std::string report_data_json(const Report& report);
+
+// Each writes beside the target under a temporary name and renames it into
+// place, so a failure never leaves half a file. InputError naming the path
+// when it cannot be written.
+void write_report_html(const Report& report, const std::string& path);
+// One <plot id>.svg per plot into `folder` (created if missing); the paths written.
+std::vector<std::string> write_report_svgs(const Report& report, const std::string& folder);
+
+}  // namespace stancesweep::results::report

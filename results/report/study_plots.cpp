@@ -1,0 +1,238 @@
+#include "results/report/study_plots.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "results/report/colours.h"
+
+namespace stancesweep::results::report {
+
+namespace {
+
+constexpr const char* kTargetAxis = "target knee stiffness (Nm/rad)";
+
+std::string muscle_model_name(const std::string& muscle_model) {
+  if (muscle_model == "hill") return "Hill-type muscles (hill)";
+  if (muscle_model == "srs") return "short-range-stiffness springs (srs)";
+  return muscle_model;
+}
+
+// Short enough for a legend entry.
+std::string muscle_model_label(const std::string& muscle_model) {
+  if (muscle_model == "hill") return "Hill-type (hill)";
+  if (muscle_model == "srs") return "SRS springs (srs)";
+  return muscle_model;
+}
+
+// The base level first (least co-activation), then the targets ascending.
+std::vector<const LevelRecord*> levels_by_coactivation(const StudyView& study) {
+  std::vector<const LevelRecord*> levels;
+  if (const LevelRecord* base = study.base_level()) levels.push_back(base);
+  for (const LevelRecord* l : study.target_levels()) levels.push_back(l);
+  return levels;
+}
+
+bool any_value(const std::vector<PlotSeries>& series) {
+  for (const PlotSeries& s : series)
+    for (const PlotPoint& p : s.points)
+      if (std::isfinite(p.y)) return true;
+  return false;
+}
+
+// `value` of a level, or NaN unless the level's optimisation is done.
+double if_done(const LevelRecord& level, const std::function<double(const LevelResult&)>& value) {
+  return is_done(level.state) ? value(level.result) : kNotANumber;
+}
+
+// One point per target level at x = its target.
+PlotSeries over_targets(PlotSeries series, const std::vector<const LevelRecord*>& levels,
+                        const std::function<double(const LevelRecord&)>& value) {
+  for (const LevelRecord* l : levels) series.points.push_back({l->definition.target_knee_stiffness_Nm_per_rad, value(*l)});
+  return series;
+}
+
+LinePlot target_plot(std::string id, std::string title, std::string y_label) {
+  LinePlot plot;
+  plot.id = std::move(id);
+  plot.title = std::move(title);
+  plot.x_label = kTargetAxis;
+  plot.y_label = std::move(y_label);
+  return plot;
+}
+
+LinePlot stability_panel(const StudyView& study, const std::string& muscle_model) {
+  LinePlot plot;
+  plot.id = "plot-stability-" + muscle_model;
+  plot.title = "Stability index vs displacement: " + muscle_model_name(muscle_model);
+  plot.x_label = "platform displacement D (m), forward positive";
+  plot.y_label = "stability index S (dimensionless)";
+  plot.legend_title = "target knee stiffness";
+  plot.y_range = AxisRange{0.0, 1.0};
+  std::vector<const LevelRecord*> levels = levels_by_coactivation(study);
+  for (std::size_t rank = 0; rank < levels.size(); ++rank) {
+    const ConfigDefinition* config = study.config(muscle_model, levels[rank]->definition.level_id);
+    if (!config) continue;
+    double darkness = levels.size() > 1 ? static_cast<double>(rank) / static_cast<double>(levels.size() - 1) : 1.0;
+    PlotSeries s{config->config_id, level_label(levels[rank]->definition), shade(muscle_model_hue(muscle_model), darkness),
+                 LineStyle::Solid};
+    for (const TaskRecord* t : study.tasks_of(config->config_id)) {
+      s.points.push_back({t->definition.displacement_m, is_done(t->state) ? t->result.stability_index : kNotANumber});
+      s.task_ids.push_back(t->definition.task_id);
+    }
+    plot.series.push_back(std::move(s));
+  }
+  if (!any_value(plot.series)) plot.note = "no simulation of this muscle model is done yet";
+  return plot;
+}
+
+double overall_area_m(const StudyView& study, const std::string& muscle_model, const LevelRecord& level) {
+  const ConfigDefinition* config = study.config(muscle_model, level.definition.level_id);
+  const OverallRecord* overall = config ? study.overall_of(config->config_id) : nullptr;
+  return overall ? overall->stability.area_m : kNotANumber;
+}
+
+// The level with the highest target whose optimisation is done; nullptr if none.
+const LevelRecord* highest_done_level(const StudyView& study) {
+  std::vector<const LevelRecord*> levels = study.target_levels();
+  auto done = std::find_if(levels.rbegin(), levels.rend(), [](const LevelRecord* l) { return is_done(l->state); });
+  return done == levels.rend() ? nullptr : *done;
+}
+
+double mean_of(const std::vector<double>& values, const std::vector<std::size_t>& indices) {
+  if (indices.empty()) return kNotANumber;
+  double sum = 0.0;
+  for (std::size_t i : indices) sum += values.at(i);
+  return sum / static_cast<double>(indices.size());
+}
+
+std::vector<std::size_t> muscle_indices(const StudyView& study, const std::vector<std::string>& muscles) {
+  std::vector<std::size_t> indices;
+  const std::vector<std::string>& names = study.definition.muscle_names;
+  for (const std::string& m : muscles) {
+    auto it = std::find(names.begin(), names.end(), m);
+    if (it != names.end()) indices.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  return indices;
+}
+
+}  // namespace
+
+std::string level_label(const LevelDefinition& level) {
+  return level.is_base ? std::string("base") : fmt::format("{} Nm/rad", level.target_knee_stiffness_Nm_per_rad);
+}
+
+Figure stability_figure(const StudyView& study) {
+  std::vector<LinePlot> panels;
+  for (const std::string& model : study.muscle_models()) panels.push_back(stability_panel(study, model));
+  return {"figure-stability", "Stability index versus platform displacement",
+          "S = 0 when the model falls during the perturbation, 1 - exp(-T^2) when it falls T seconds after it, 1 when it still "
+          "stands at the end. One curve per configuration; darker curves have a higher target knee stiffness (more co-activation), "
+          "the palest is the base level. Gaps are tasks not done (pending or failed).",
+          std::move(panels)};
+}
+
+Figure overall_figure(const StudyView& study) {
+  LinePlot plot = target_plot("plot-overall", "Overall stability vs target knee stiffness", "overall stability (m): area under S(D)");
+  plot.legend_title = "muscle model";
+  std::vector<const LevelRecord*> levels = study.target_levels();
+  const LevelRecord* base = study.base_level();
+  for (const std::string& model : study.muscle_models()) {
+    PlotSeries style{model, muscle_model_label(model), muscle_model_colour(model), LineStyle::Solid};
+    plot.series.push_back(over_targets(style, levels, [&](const LevelRecord& l) { return overall_area_m(study, model, l); }));
+    double base_area_m = base ? overall_area_m(study, model, *base) : kNotANumber;
+    if (std::isfinite(base_area_m))
+      plot.references.push_back(
+          {ReferenceLine::Axis::Horizontal, base_area_m, model + " base level", muscle_model_colour(model), LineStyle::Dashed});
+  }
+  if (!any_value(plot.series) && plot.references.empty()) plot.note = "no configuration has all of its tasks done yet";
+  return {"figure-overall",
+          "Overall stability versus target knee stiffness",
+          "Area under S(D) over the displacement grid (trapezoid rule, D in metres), for configurations whose tasks are all done. "
+          "The base level (minimum activation, no stiffness target) is the dashed horizontal line of each muscle model.",
+          {plot}};
+}
+
+Figure activation_figure(const StudyView& study) {
+  const LevelRecord* highest = highest_done_level(study);
+  std::string at = highest ? level_label(highest->definition) : std::string("the highest level");
+  LinePlot plot = target_plot("plot-activations", fmt::format("Muscles above {:g} % activation at {}", 100 * kActivationShown, at),
+                              "activation (0 to 1)");
+  plot.legend_title = "muscle";
+  plot.y_range = AxisRange{0.0, 1.0};
+  std::vector<const LevelRecord*> levels = study.target_levels();
+  const std::vector<std::string>& muscles = study.definition.muscle_names;
+  for (std::size_t m = 0; highest && m < muscles.size(); ++m) {
+    if (!(highest->result.activations.at(m) > kActivationShown)) continue;
+    std::size_t shown = plot.series.size();
+    PlotSeries style{muscles[m], muscles[m], categorical_colour(shown), categorical_style(shown)};
+    plot.series.push_back(over_targets(
+        style, levels, [m](const LevelRecord& l) { return if_done(l, [m](const LevelResult& r) { return r.activations.at(m); }); }));
+  }
+  if (!highest) plot.note = "no co-activation level is optimised yet";
+  return {"figure-activations",
+          "Muscle activations versus target knee stiffness",
+          fmt::format("Optimised activation of every muscle whose activation exceeds {:g} % at the highest level done ({}), at each "
+                      "target. Activations are held constant during the simulations.",
+                      100 * kActivationShown, at),
+          {plot}};
+}
+
+Figure group_force_figure(const StudyView& study, const MuscleGroupsInfo& groups) {
+  LinePlot plot = target_plot("plot-group-forces", "Mean muscle force of flexor and extensor groups", "mean tendon force (N)");
+  plot.legend_title = "muscle group (muscles)";
+  std::vector<const LevelRecord*> levels = study.target_levels();
+  for (const MuscleGroup& g : groups.groups) {
+    std::vector<std::size_t> indices = muscle_indices(study, g.muscles);
+    PlotSeries style{g.key(), fmt::format("{} {} ({})", g.joint, g.action, indices.size()), joint_colour(g.joint),
+                     g.action == "flexors" ? LineStyle::Solid : LineStyle::Dashed};
+    plot.series.push_back(over_targets(style, levels, [&indices](const LevelRecord& l) {
+      return if_done(
+          l, [&indices](const LevelResult& r) { return r.tendon_forces_N.empty() ? kNotANumber : mean_of(r.tendon_forces_N, indices); });
+    }));
+  }
+  if (!groups.unavailable.empty()) plot.note = "muscle groups unavailable: see the muscle groups section";
+  else if (!any_value(plot.series)) plot.note = "no co-activation level with muscle forces is done yet";
+  return {"figure-group-forces",
+          "Muscle group forces versus target knee stiffness",
+          "Mean tendon force at the initial posture of the muscles in each group (both legs), from the static optimisation. "
+          "Groups come from the signs of the moment arms at the initial posture (see Muscle groups below); flexors solid, "
+          "extensors dashed.",
+          {plot}};
+}
+
+Figure joint_stiffness_figure(const StudyView& study) {
+  LinePlot plot = target_plot("plot-joint-stiffness", "Achieved joint stiffness vs target knee stiffness",
+                              "flexion stiffness (Nm/rad), mean of both legs");
+  plot.legend_title = "joint, estimate";
+  std::vector<const LevelRecord*> levels = study.target_levels();
+  struct Estimate {
+    const char* name;
+    JointStiffness LevelResult::*member;
+    LineStyle style;
+  };
+  struct Joint {
+    const char* name;
+    double JointStiffness::*member;
+  };
+  for (Estimate e :
+       {Estimate{"SRS", &LevelResult::achieved_srs, LineStyle::Solid}, Estimate{"Hill", &LevelResult::achieved_hill, LineStyle::Dashed}})
+    for (Joint j : {Joint{"hip", &JointStiffness::hip_Nm_per_rad}, Joint{"knee", &JointStiffness::knee_Nm_per_rad},
+                    Joint{"ankle", &JointStiffness::ankle_Nm_per_rad}}) {
+      PlotSeries style{fmt::format("{}_{}", j.name, e.name), fmt::format("{}, {}", j.name, e.name), joint_colour(j.name), e.style};
+      plot.series.push_back(over_targets(
+          style, levels, [&](const LevelRecord& l) { return if_done(l, [&](const LevelResult& r) { return (r.*e.member).*j.member; }); }));
+    }
+  PlotSeries targets{"target", "target (knee)", "#444444", LineStyle::Dotted};
+  plot.series.push_back(over_targets(targets, levels, [](const LevelRecord& l) { return l.definition.target_knee_stiffness_Nm_per_rad; }));
+  if (!any_value({plot.series.begin(), plot.series.end() - 1})) plot.note = "no co-activation level is optimised yet";
+  return {"figure-joint-stiffness",
+          "Achieved joint stiffness versus target knee stiffness",
+          "Flexion stiffness k = -dtau/dq achieved by each optimised activation set, with fibre short-range stiffness (SRS, solid; the "
+          "estimate the optimisation targets) and with Hill muscle stiffness (dashed). The dotted line marks the targets (y = x).",
+          {plot}};
+}
+
+}  // namespace stancesweep::results::report

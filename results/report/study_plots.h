@@ -1,0 +1,38 @@
+#pragma once
+// The study's figures (shared/docs/method.md 8), each built from a StudyView
+// into line plots. Points carry the store's values unchanged; a level or task
+// that is not done is a point without a value (a gap in the line).
+#include <string>
+#include <vector>
+
+#include "results/report/line_plot.h"
+#include "results/report/muscle_groups.h"
+#include "results/report/study_view.h"
+
+namespace stancesweep::results::report {
+
+struct Figure {
+  std::string id;  // the <figure> element's id, e.g. "figure-stability"
+  std::string heading;
+  std::string caption;  // plain text: what is drawn and how to read it
+  std::vector<LinePlot> panels;
+};
+
+// Muscles whose activation at the highest level exceeds this are plotted.
+inline constexpr double kActivationShown = 0.10;
+
+// S(D), a panel per muscle model, a curve per configuration, darker for higher co-activation.
+Figure stability_figure(const StudyView& study);
+// Overall stability vs target knee stiffness, a line per muscle model; the base level dashed.
+Figure overall_figure(const StudyView& study);
+// Activations of the muscles above kActivationShown at the highest level vs target stiffness.
+Figure activation_figure(const StudyView& study);
+// Mean tendon force of each flexor and extensor group vs target stiffness.
+Figure group_force_figure(const StudyView& study, const MuscleGroupsInfo& groups);
+// Achieved hip, knee and ankle stiffness (SRS and Hill estimates) vs target, targets marked.
+Figure joint_stiffness_figure(const StudyView& study);
+
+// "150 Nm/rad" for a level's legend entry, "base" for the base level.
+std::string level_label(const LevelDefinition& level);
+
+}  // namespace stancesweep::results::report

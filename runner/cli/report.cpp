@@ -1,0 +1,107 @@
+// stancesweep report STORE.h5 -o report.html [--task ID] [--format html|svg] [--model FILE]
+#include "results/report/report.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <optional>
+
+#include "core/common/input_error.h"
+#include "core/model/osim_reader.h"
+#include "core/rig/posture.h"
+#include "runner/cli/commands.h"
+#include "runner/cli/exit_codes.h"
+#include "runner/cli/version.h"
+#include "runner/spec/sha256.h"
+#include "runner/spec/spec_reader.h"
+
+namespace stancesweep::cli {
+
+namespace {
+
+namespace report = results::report;
+
+struct ReportCommandOptions {
+  std::string store;
+  std::string output;
+  std::string format = "html";
+  std::optional<std::int64_t> task_id;
+  std::string model_file;  // empty: the model the store names
+};
+
+std::string posture_description(const spec::ModelSection& m) {
+  std::string text = m.posture == "stance" ? "stance (method.md 2.2: knee flexed 16 deg)" : m.posture;
+  for (const auto& [coordinate, value] : m.posture_overrides) text += fmt::format(", {} = {}", coordinate, value);
+  return text;
+}
+
+// The muscle groups at the study's initial posture: the model the store names
+// (or --model) and the posture of the store's effective specification.
+report::MuscleGroupsInfo groups_from_model(const results::Provenance& p, const std::string& store_path, const std::string& model_path) {
+  model::Model model = model::read_osim_file(model_path);
+  std::string absolute_model = std::filesystem::absolute(model_path).string();
+  // The stored specification names the model as it was found when the sweep
+  // ran; pointing it at the file found now lets it be read wherever that is.
+  spec::SweepSpec spec = spec::read_spec_text(p.effective_toml, store_path + ": study/effective_toml", {"model.file=" + absolute_model});
+  report::MuscleGroupsInfo info;
+  info.groups = report::muscle_groups(model, rig::initial_posture(model, spec.model.posture, spec.model.posture_overrides));
+  info.model_file = model_path;
+  info.posture = posture_description(spec.model);
+  if (spec::sha256_hex_of_file(model_path) != p.model_sha256)
+    info.warning =
+        fmt::format("the SHA-256 of {} differs from the store's model ({}): the groups may not be those of the model the study ran",
+                    model_path, p.model_sha256);
+  return info;
+}
+
+report::MuscleGroupsInfo muscle_groups_for(const results::Store& store, const std::string& requested_model) {
+  results::Provenance p = store.definition().provenance;
+  if (!requested_model.empty()) {
+    if (!std::filesystem::is_regular_file(requested_model)) throw InputError({requested_model, 0, "--model"}, "model file not found");
+    return groups_from_model(p, store.path(), requested_model);
+  }
+  report::MuscleGroupsInfo info;
+  if (!std::filesystem::is_regular_file(p.model_file)) {
+    info.unavailable = fmt::format("the study's model file {} is not there now; pass --model FILE to name it", p.model_file);
+    return info;
+  }
+  try {
+    return groups_from_model(p, store.path(), p.model_file);
+  } catch (const InputError& e) {
+    // The report still shows everything else; the page says why the groups are missing.
+    info.unavailable = e.what();
+    return info;
+  }
+}
+
+int run_report(const ReportCommandOptions& o) {
+  results::Store store = results::Store::open(o.store, results::Store::Access::ReadOnly);
+  report::ReportOptions options{o.task_id, muscle_groups_for(store, o.model_file), stancesweep_version()};
+  report::Report r = report::build_report(store, std::move(options));
+  if (o.format == "svg") {
+    std::vector<std::string> files = report::write_report_svgs(r, o.output);
+    spdlog::info("wrote {} SVG files into {}", files.size(), o.output);
+  } else {
+    report::write_report_html(r, o.output);
+    spdlog::info("wrote {}", o.output);
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("report", "One self-contained HTML page with the study's plots (or one SVG per plot)");
+  auto o = std::make_shared<ReportCommandOptions>();
+  cmd->add_option("STORE", o->store, "Results store (.h5)")->required();
+  cmd->add_option("-o,--output", o->output, "The HTML file to write; with --format svg, the folder for the SVG files")->required();
+  cmd->add_option("--task", o->task_id, "Task whose COM and base of support are plotted over time (default: the first task that fell)");
+  cmd->add_option("--format", o->format, "html: one page; svg: one <plot-id>.svg per plot, for papers")
+      ->check(CLI::IsMember({"html", "svg"}))
+      ->capture_default_str();
+  cmd->add_option("--model", o->model_file, "Model file for the muscle groups, when the one the store names has moved");
+  cmd->callback([&action, o] { action = [o] { return run_report(*o); }; });
+}
+
+}  // namespace stancesweep::cli

@@ -1,0 +1,224 @@
+// run, optimize, resume and simulate: the commands that compute (docs/running.md).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "core/common/input_error.h"
+#include "results/store.h"
+#include "runner/cli/commands.h"
+#include "runner/cli/exit_codes.h"
+#include "runner/cli/version.h"
+#include "runner/execute/executor.h"
+#include "runner/execute/interrupt.h"
+#include "runner/execute/simulation_json.h"
+#include "runner/execute/stored_study.h"
+#include "runner/execute/study_definition.h"
+#include "runner/execute/work.h"
+#include "runner/spec/joined.h"
+#include "runner/spec/spec_reader.h"
+
+namespace stancesweep::cli {
+
+namespace {
+
+struct SweepOptions {
+  std::string spec_file;
+  std::string store_file;
+  std::vector<std::string> overrides;
+  int threads = 0;
+  bool dry_physics = false;
+};
+
+struct ResumeOptions {
+  std::string store_file;
+  std::string new_spec_file;
+  int threads = 0;
+  bool retry_failed = false;
+  bool dry_physics = false;
+};
+
+struct SimulateOptions {
+  std::string spec_file;
+  std::string config_id;
+  double displacement_m = 0.0;
+  std::string out_file;
+  std::vector<std::string> overrides;
+  bool dry_physics = false;
+};
+
+std::unique_ptr<runner::Physics> make_physics(bool dry, const spec::SweepSpec& spec, const plan::Plan& plan) {
+  return dry ? runner::make_dry_physics(spec, plan) : runner::make_stance_physics(spec, plan);
+}
+
+// Checked before the physics is built, which may take a while.
+void refuse_existing_store(const std::string& path) {
+  std::error_code unreadable;
+  if (std::filesystem::exists(path, unreadable) || unreadable)
+    throw InputError({path, 0, "-o"}, "already exists: run and optimize make a new store; continue this one with `stancesweep resume " +
+                                          path + "`, or give another file name");
+}
+
+// 3 when interrupted; otherwise 1 when the store holds failed levels or tasks.
+int session_exit_code(const execute::SessionSummary& summary, const results::Store& store) {
+  if (summary.interrupted) return kExitInterrupted;
+  return store.level_counts().failed + store.task_counts().failed > 0 ? kExitTasksFailed : kExitSuccess;
+}
+
+int run_session(results::Store& store, const plan::Plan& plan, const runner::Physics& physics, const execute::Work& work, int threads) {
+  std::unique_ptr<execute::ProgressReporter> progress = execute::make_progress_reporter(stderr);
+  execute::ExecuteOptions options;
+  options.threads = threads;
+  execute::SessionSummary summary = execute::execute(physics, plan, work, store, options, execute::interrupt_flag(), progress.get());
+  int code = session_exit_code(summary, store);
+  store.close();
+  return code;
+}
+
+int run_new_sweep(const SweepOptions& o, execute::Stages stages) {
+  execute::InterruptHandler interrupt(kExitInterrupted);
+  spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
+  refuse_existing_store(o.store_file);
+  plan::Plan plan = plan::make_plan(spec);
+  std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
+  results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
+  results::Store store = results::Store::create(o.store_file, study);
+  return run_session(store, plan, *physics, execute::pending_work(plan, store, false, stages), o.threads);
+}
+
+struct StudyToResume {
+  spec::SweepSpec spec;
+  bool extends = false;  // the store must be extended to it first
+};
+
+// The store's own study, or the one of --spec when that only adds axis values.
+StudyToResume study_to_resume(const ResumeOptions& o, const results::Provenance& stored) {
+  spec::SweepSpec spec = execute::stored_spec(stored, o.store_file);
+  if (o.new_spec_file.empty()) return {spec, false};
+  spec::SweepSpec extended = spec::read_spec_file(o.new_spec_file);
+  if (extended.sha256 == spec.sha256) return {spec, false};
+  execute::require_only_added_axis_values(spec, extended);
+  return {extended, true};
+}
+
+int resume_sweep(const ResumeOptions& o) {
+  execute::InterruptHandler interrupt(kExitInterrupted);
+  results::Provenance stored = results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition().provenance;
+  auto [spec, extends] = study_to_resume(o, stored);
+  execute::require_same_model(spec, stored, o.store_file);
+  plan::Plan plan = plan::make_plan(spec);
+  std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
+  results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
+  results::Store store =
+      extends ? results::Store::extend(o.store_file, study) : results::Store::open(o.store_file, results::Store::Access::ReadWrite);
+  execute::require_same_study(store.definition(), study, o.store_file);
+  if (extends) spdlog::info("extended {} to {} levels and {} tasks", o.store_file, study.levels.size(), study.tasks.size());
+  return run_session(store, plan, *physics, execute::pending_work(plan, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),
+                     o.threads);
+}
+
+const plan::Config& find_config_or_fail(const plan::Plan& plan, const std::string& config_id, const std::string& spec_file) {
+  if (const plan::Config* config = plan::find_config(plan, config_id)) return *config;
+  std::vector<std::string> ids;
+  for (const plan::Config& c : plan.configs) ids.push_back(c.config_id);
+  throw InputError({spec_file, 0, "--config"},
+                   fmt::format("the specification has no configuration '{}'; it has {}", config_id, spec::joined(ids, ", ")));
+}
+
+void write_json_file(const std::string& path, const nlohmann::json& document) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << document.dump(1) << "\n";
+  if (!out) throw InputError({path, 0, "-o"}, "cannot write the output file");
+}
+
+int simulate_one(const SimulateOptions& o) {
+  execute::InterruptHandler interrupt(kExitInterrupted);
+  spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
+  plan::Plan plan = plan::make_plan(spec);
+  const plan::Config& config = find_config_or_fail(plan, o.config_id, o.spec_file);
+  if (!std::isfinite(o.displacement_m)) throw InputError({"", 0, "--displacement"}, "must be a finite number of metres");
+  std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
+  const plan::Level& level = plan.levels[config.level];
+  std::size_t muscles = physics->layout().muscle_names.size();
+  // The level as a sweep's store would hold it, so the numbers are a sweep's.
+  runner::LevelOutcome solved = execute::to_level_outcome(execute::to_level_result(level, physics->optimise(level), muscles));
+  std::optional<runner::TaskOutcome> task;
+  if (solved.ok) task = physics->simulate(config, solved, o.displacement_m, execute::interrupt_flag());
+  if (execute::interrupt_flag().load()) return kExitInterrupted;
+  write_json_file(o.out_file, execute::simulation_json(plan, config, o.displacement_m, physics->layout(), solved, task ? &*task : nullptr));
+  return task && task->ok ? kExitSuccess : kExitTasksFailed;
+}
+
+// Hidden: the stand-in physics of runner/physics.h, for tests and benchmarks.
+void add_dry_physics_flag(CLI::App* cmd, bool& dry_physics) {
+  cmd->add_flag("--dry-physics", dry_physics, "Use the deterministic stand-in physics")->group("");
+}
+
+void add_threads_option(CLI::App* cmd, int& threads) {
+  cmd->add_option("--threads", threads, fmt::format("Worker threads (default: every core, {} here)", execute::all_cores()))
+      ->check(CLI::Range(1, 4096));
+}
+
+void add_set_option(CLI::App* cmd, std::vector<std::string>& overrides) {
+  cmd->add_option("--set", overrides, "Override a key of the specification: section.key=VALUE (VALUE is TOML); repeatable")
+      ->allow_extra_args(false);
+}
+
+void add_sweep_command(CLI::App& app, Action& action, const char* name, const char* description, execute::Stages stages) {
+  auto* cmd = app.add_subcommand(name, description);
+  auto o = std::make_shared<SweepOptions>();
+  cmd->add_option("SPEC", o->spec_file, "Sweep specification (TOML)")->required();
+  cmd->add_option("-o,--output", o->store_file, "New results store (.h5); an existing file is refused")->required();
+  add_threads_option(cmd, o->threads);
+  add_set_option(cmd, o->overrides);
+  add_dry_physics_flag(cmd, o->dry_physics);
+  cmd->callback([&action, o, stages] {
+    action = [o, stages] { return run_new_sweep(*o, stages); };
+  });
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Action& action) {
+  add_sweep_command(app, action, "run", "Plan and run a whole sweep (optimisations, then simulations) into a new store",
+                    execute::Stages::OptimisationAndSimulation);
+}
+
+void add_optimize_command(CLI::App& app, Action& action) {
+  add_sweep_command(app, action, "optimize", "Only the static-optimisation stage, into a new store (resume runs the simulations)",
+                    execute::Stages::OptimisationOnly);
+}
+
+void add_resume_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("resume", "Finish an interrupted sweep; the specification is read back from the store, done work is never redone");
+  auto o = std::make_shared<ResumeOptions>();
+  cmd->add_option("STORE", o->store_file, "Results store (.h5)")->required();
+  add_threads_option(cmd, o->threads);
+  cmd->add_flag("--retry-failed", o->retry_failed, "Also run the failed levels and tasks again");
+  cmd->add_option("--spec", o->new_spec_file,
+                  "Extend the study to this specification first; it may only add co-activation levels, displacements or muscle models");
+  add_dry_physics_flag(cmd, o->dry_physics);
+  cmd->callback([&action, o] {
+    action = [o] { return resume_sweep(*o); };
+  });
+}
+
+void add_simulate_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("simulate", "One simulation, for debugging: its level's optimisation, the outcome and trajectory as JSON");
+  auto o = std::make_shared<SimulateOptions>();
+  cmd->add_option("SPEC", o->spec_file, "Sweep specification (TOML)")->required();
+  cmd->add_option("--config", o->config_id, "Configuration id, e.g. srs-k300 or hill-base")->required();
+  cmd->add_option("--displacement", o->displacement_m, "Platform displacement D (m)")->required();
+  cmd->add_option("-o,--output", o->out_file, "Output JSON file (overwritten)")->required();
+  add_set_option(cmd, o->overrides);
+  add_dry_physics_flag(cmd, o->dry_physics);
+  cmd->callback([&action, o] {
+    action = [o] { return simulate_one(*o); };
+  });
+}
+
+}  // namespace stancesweep::cli

@@ -1,0 +1,272 @@
+// The dry physics: a deterministic stand-in for the science, so the runner's
+// scheduling, store writes, interruption and resumption can be tested and
+// measured without Ipopt or Simbody. Every number is a hash of the thing's id
+// (and, for a task, of its level's activations, so a level outcome read back
+// wrongly from the store shows up in the task results).
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "core/model/osim_reader.h"
+#include "runner/physics.h"
+#include "runner/spec/model_consistency.h"
+
+namespace stancesweep::runner {
+
+namespace {
+
+using Microseconds = std::chrono::microseconds;
+
+// A polygon of the four foot corners, as a base of support.
+constexpr int kBosVertices = 4;
+// Sleeping in slices this long keeps a cancelled simulation's response short.
+constexpr Microseconds kCancelPollInterval{1000};
+
+struct DrySettings {
+  Microseconds level_cost{0};
+  Microseconds task_cost{0};
+  std::vector<std::string> failing_levels;
+  std::vector<double> failing_displacements_m;
+};
+
+std::vector<std::string> comma_separated(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = std::min(text.find(',', start), text.size());
+    if (end > start) items.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return items;
+}
+
+std::string environment(const char* name) {
+  const char* value = std::getenv(name);
+  return value ? value : "";
+}
+
+double environment_number(const char* name, const std::string& text) {
+  char* end = nullptr;
+  double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(value)) throw InputError({"", 0, name}, fmt::format("'{}' is not a number", text));
+  return value;
+}
+
+Microseconds environment_cost(const char* name) {
+  std::string text = environment(name);
+  if (text.empty()) return Microseconds{0};
+  double value = environment_number(name, text);
+  if (value < 0) throw InputError({"", 0, name}, fmt::format("a cost in microseconds must be >= 0, found {}", text));
+  return Microseconds{static_cast<long long>(value)};
+}
+
+DrySettings settings_from_environment() {
+  DrySettings s;
+  s.level_cost = environment_cost("STANCESWEEP_DRY_LEVEL_COST_US");
+  s.task_cost = environment_cost("STANCESWEEP_DRY_TASK_COST_US");
+  s.failing_levels = comma_separated(environment("STANCESWEEP_DRY_FAIL_LEVELS"));
+  for (const std::string& d : comma_separated(environment("STANCESWEEP_DRY_FAIL_DISPLACEMENTS")))
+    s.failing_displacements_m.push_back(environment_number("STANCESWEEP_DRY_FAIL_DISPLACEMENTS", d));
+  return s;
+}
+
+// SplitMix64's finaliser: consecutive seeds give unrelated outputs.
+std::uint64_t mixed(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// In [0, 1), a function of (seed, salt) only.
+double fraction(std::uint64_t seed, std::uint64_t salt) { return static_cast<double>(mixed(seed ^ mixed(salt)) >> 11) * 0x1p-53; }
+
+// `count` values in [-0.5, 0.5); each trajectory field has its own `field` number.
+void fill(std::vector<double>& values, std::size_t count, std::uint64_t seed, std::uint64_t field) {
+  values.resize(count);
+  for (std::size_t i = 0; i < count; ++i) values[i] = fraction(seed, (field << 32) + i) - 0.5;
+}
+
+// Waits `cost` of wall-clock time, sleeping so tests do not compete for cores.
+// False if `cancel` was raised meanwhile.
+bool spend(Microseconds cost, const std::atomic<bool>* cancel) {
+  auto deadline = std::chrono::steady_clock::now() + cost;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) return false;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(kCancelPollInterval, deadline - std::chrono::steady_clock::now()));
+  }
+  return !(cancel && cancel->load(std::memory_order_relaxed));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool contains(const std::vector<double>& values_m, double value_m) {
+  for (double v : values_m)
+    if (std::abs(v - value_m) < 1e-9) return true;
+  return false;
+}
+
+// method.md 6: S = 0 for T <= 0, 1 - exp(-T^2) while falling, 1 when standing.
+double stability_index(double time_to_fall_s, bool fell) {
+  if (!fell) return 1.0;
+  return time_to_fall_s <= 0 ? 0.0 : 1.0 - std::exp(-time_to_fall_s * time_to_fall_s);
+}
+
+// What a simulation's timing depends on, from the specification.
+struct DryTiming {
+  double perturbation_s = 0.0;  // the platform moves during [-perturbation_s, 0]
+  double t_end_s = 0.0;
+  double output_rate_Hz = 0.0;
+};
+
+int max_samples(const DryTiming& timing) {
+  // The output grid over [-perturbation_s, t_end_s] plus the final (fall) instant.
+  return static_cast<int>(std::floor((timing.perturbation_s + timing.t_end_s) * timing.output_rate_Hz + 1e-9)) + 2;
+}
+
+simulate::TrajectoryLayout dry_layout(const spec::SweepSpec& spec, const DryTiming& timing) {
+  model::Model model = model::read_osim_file(spec.model.resolved_file);
+  spec::check_spec_against_model(spec, model);
+  simulate::TrajectoryLayout layout;
+  for (const auto& c : model.coordinates) layout.coordinate_names.push_back(c.name);
+  for (const auto& m : model.muscles) layout.muscle_names.push_back(m.name);
+  layout.max_bos_vertices = kBosVertices;
+  layout.max_samples = max_samples(timing);
+  layout.muscle_forces = spec.output.muscle_forces;
+  return layout;
+}
+
+class DryPhysics final : public Physics {
+ public:
+  DryPhysics(const spec::SweepSpec& spec, DrySettings settings)
+      : settings_(std::move(settings)),
+        timing_{spec.perturbation.duration_s, spec.simulation.t_end_s, spec.simulation.output_rate_Hz},
+        keep_trajectories_(spec.output.trajectories),
+        layout_(dry_layout(spec, timing_)) {}
+
+  const simulate::TrajectoryLayout& layout() const override { return layout_; }
+
+  LevelOutcome optimise(const plan::Level& level) const override {
+    auto start = std::chrono::steady_clock::now();
+    spend(settings_.level_cost, nullptr);
+    LevelOutcome out = level_outcome(level);
+    out.wall_time_s = seconds_since(start);
+    return out;
+  }
+
+  TaskOutcome simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
+                       const std::atomic<bool>& cancel) const override {
+    auto start = std::chrono::steady_clock::now();
+    TaskOutcome out;
+    if (!spend(settings_.task_cost, &cancel)) {
+      out.error = "cancelled";
+    } else if (contains(settings_.failing_displacements_m, displacement_m)) {
+      out.error = fmt::format("dry physics: displacement {} m is listed in STANCESWEEP_DRY_FAIL_DISPLACEMENTS", displacement_m);
+    } else {
+      out = task_outcome(task_seed(config, level, displacement_m), displacement_m);
+    }
+    out.wall_time_s = seconds_since(start);
+    return out;
+  }
+
+ private:
+  bool level_fails(const plan::Level& level) const {
+    for (const std::string& id : settings_.failing_levels)
+      if (id == level.level_id) return true;
+    return false;
+  }
+
+  LevelOutcome level_outcome(const plan::Level& level) const {
+    LevelOutcome out;
+    if (level_fails(level)) {
+      out.status = "Infeasible_Problem_Detected";
+      out.error = fmt::format("dry physics: level {} is listed in STANCESWEEP_DRY_FAIL_LEVELS", level.level_id);
+      return out;
+    }
+    std::uint64_t seed = plan::fnv1a_64(level.level_id);
+    out.ok = true;
+    out.status = "Solve_Succeeded";
+    out.iterations = 10 + static_cast<int>(90 * fraction(seed, 1));
+    out.objective = fraction(seed, 2);
+    out.max_constraint_violation = 1e-10 * fraction(seed, 3);
+    double knee_Nm_per_rad = level.is_base ? 100 * fraction(seed, 4) : level.target_Nm_per_rad;
+    out.hip_stiffness_srs = 200 * fraction(seed, 5);
+    out.knee_stiffness_srs = knee_Nm_per_rad;
+    out.ankle_stiffness_srs = 300 * fraction(seed, 6);
+    out.hip_stiffness_hill = 0.5 * out.hip_stiffness_srs;
+    out.knee_stiffness_hill = 0.5 * knee_Nm_per_rad;
+    out.ankle_stiffness_hill = 0.5 * out.ankle_stiffness_srs;
+    for (std::size_t m = 0; m < layout_.muscle_names.size(); ++m) {
+      out.activations.push_back(0.01 + 0.99 * fraction(seed, 100 + m));
+      out.muscle_forces_N.push_back(1000 * out.activations.back());
+      out.max_activation = std::max(out.max_activation, out.activations.back());
+    }
+    return out;
+  }
+
+  static std::uint64_t task_seed(const plan::Config& config, const LevelOutcome& level, double displacement_m) {
+    double activation_sum = 0.0;
+    for (double a : level.activations) activation_sum += a;
+    return static_cast<std::uint64_t>(plan::task_id_for(config.config_id, displacement_m)) ^ mixed(std::bit_cast<std::uint64_t>(activation_sum));
+  }
+
+  TaskOutcome task_outcome(std::uint64_t seed, double displacement_m) const {
+    TaskOutcome out;
+    out.ok = true;
+    // Falls before the end in about two runs of three; T <= 0 for some.
+    double time_to_fall_s = (1.5 * timing_.t_end_s) * fraction(seed, 1) - 0.1 * timing_.t_end_s;
+    out.fell = time_to_fall_s < timing_.t_end_s;
+    out.time_to_fall_s = out.fell ? time_to_fall_s : timing_.t_end_s;
+    out.stability_index = stability_index(out.time_to_fall_s, out.fell);
+    out.integrator_steps = 100 + static_cast<long>(10000 * fraction(seed, 2));
+    if (keep_trajectories_) out.trajectory = trajectory(seed, displacement_m, out.time_to_fall_s);
+    return out;
+  }
+
+  // Output-grid instants strictly before the stop (the fall or t_end); the stop follows them.
+  std::size_t grid_samples_before(double stop_s) const {
+    double span_s = std::max(0.0, stop_s + timing_.perturbation_s);
+    auto samples = static_cast<std::size_t>(std::ceil(span_s * timing_.output_rate_Hz - 1e-9));
+    return std::min(samples, static_cast<std::size_t>(layout_.max_samples - 1));
+  }
+
+  simulate::Trajectory trajectory(std::uint64_t seed, double displacement_m, double stop_s) const {
+    simulate::Trajectory t;
+    std::size_t grid = grid_samples_before(stop_s);
+    for (std::size_t k = 0; k < grid; ++k) t.time_s.push_back(-timing_.perturbation_s + static_cast<double>(k) / timing_.output_rate_Hz);
+    t.time_s.push_back(std::max(stop_s, -timing_.perturbation_s));
+    std::size_t n = t.samples = t.time_s.size(), coordinates = layout_.coordinate_names.size();
+    fill(t.q, n * coordinates, seed, 1);
+    fill(t.u, n * coordinates, seed, 2);
+    fill(t.com_m, n * 3, seed, 3);
+    fill(t.com_velocity_m_per_s, n * 3, seed, 4);
+    t.platform_m.assign(n, displacement_m);
+    fill(t.bos_m, n * kBosVertices * 2, seed, 5);
+    t.bos_vertices.assign(n, kBosVertices);
+    fill(t.contact_force_N, n * 3, seed, 6);
+    fill(t.cop_m, n * 3, seed, 7);
+    if (layout_.muscle_forces) fill(t.muscle_force_N, n * layout_.muscle_names.size(), seed, 8);
+    return t;
+  }
+
+  DrySettings settings_;
+  DryTiming timing_;
+  bool keep_trajectories_;
+  simulate::TrajectoryLayout layout_;
+};
+
+}  // namespace
+
+std::unique_ptr<Physics> make_dry_physics(const spec::SweepSpec& spec, const plan::Plan&) {
+  return std::make_unique<DryPhysics>(spec, settings_from_environment());
+}
+
+}  // namespace stancesweep::runner

@@ -1,0 +1,115 @@
+#include "runner/execute/study_definition.h"
+
+#include <fmt/format.h>
+
+#include "runner/spec/sha256.h"
+
+namespace stancesweep::execute {
+
+namespace {
+
+results::Provenance provenance_of(const spec::SweepSpec& spec, const std::string& tool_version) {
+  results::Provenance p;
+  p.spec_file = spec.source_file;
+  p.spec_text = spec.source_text;
+  p.effective_toml = spec.effective_toml;
+  p.spec_sha256 = spec.sha256;
+  p.overrides = spec.overrides;
+  p.model_file = spec.model.resolved_file;
+  p.model_sha256 = spec::sha256_hex_of_file(spec.model.resolved_file);
+  p.tool_version = tool_version;
+  return p;
+}
+
+// The store keeps muscle names in a trajectory only when it records muscle
+// forces; a layout naming them otherwise would not match the store read back.
+simulate::TrajectoryLayout stored_layout(simulate::TrajectoryLayout layout) {
+  if (!layout.muscle_forces) layout.muscle_names.clear();
+  return layout;
+}
+
+// Per-muscle values the outcome does not give are NaN, as the store reads them back.
+std::vector<double> or_unknown(const std::vector<double>& per_muscle, std::size_t muscle_count) {
+  return per_muscle.empty() ? std::vector<double>(muscle_count, results::kNotANumber) : per_muscle;
+}
+
+}  // namespace
+
+results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan,
+                                               const simulate::TrajectoryLayout& layout, const std::string& tool_version) {
+  results::StudyDefinition study;
+  study.provenance = provenance_of(spec, tool_version);
+  for (const plan::Level& level : plan.levels) study.levels.push_back({level.level_id, level.is_base, level.target_Nm_per_rad});
+  for (const plan::Config& config : plan.configs)
+    study.configs.push_back({config.config_id, spec::to_string(config.muscle_model), plan.levels[config.level].level_id});
+  for (const plan::Task& task : plan.tasks) study.tasks.push_back({task.task_id, plan.configs[task.config].config_id, task.displacement_m});
+  study.muscle_names = layout.muscle_names;
+  study.keep_trajectories = spec.output.trajectories;
+  study.trajectory_layout = stored_layout(layout);
+  return study;
+}
+
+results::LevelResult to_level_result(const plan::Level& level, const runner::LevelOutcome& outcome, std::size_t muscle_count) {
+  results::LevelResult r;
+  r.level_id = level.level_id;
+  r.ok = outcome.ok;
+  r.opt_status = outcome.status;
+  r.error = outcome.error;
+  r.iterations = outcome.iterations;
+  r.objective = outcome.objective;
+  r.max_constraint_violation = outcome.max_constraint_violation;
+  r.max_activation = outcome.max_activation;
+  r.achieved_srs = {outcome.hip_stiffness_srs, outcome.knee_stiffness_srs, outcome.ankle_stiffness_srs};
+  r.achieved_hill = {outcome.hip_stiffness_hill, outcome.knee_stiffness_hill, outcome.ankle_stiffness_hill};
+  r.activations = or_unknown(outcome.activations, muscle_count);
+  r.tendon_forces_N = or_unknown(outcome.muscle_forces_N, muscle_count);
+  r.wall_time_s = outcome.wall_time_s;
+  return r;
+}
+
+runner::LevelOutcome to_level_outcome(const results::LevelResult& r) {
+  runner::LevelOutcome o;
+  o.ok = r.ok;
+  o.status = r.opt_status;
+  o.error = r.error;
+  o.iterations = static_cast<int>(r.iterations);
+  o.objective = r.objective;
+  o.max_constraint_violation = r.max_constraint_violation;
+  o.max_activation = r.max_activation;
+  o.hip_stiffness_srs = r.achieved_srs.hip_Nm_per_rad;
+  o.knee_stiffness_srs = r.achieved_srs.knee_Nm_per_rad;
+  o.ankle_stiffness_srs = r.achieved_srs.ankle_Nm_per_rad;
+  o.hip_stiffness_hill = r.achieved_hill.hip_Nm_per_rad;
+  o.knee_stiffness_hill = r.achieved_hill.knee_Nm_per_rad;
+  o.ankle_stiffness_hill = r.achieved_hill.ankle_Nm_per_rad;
+  o.activations = r.activations;
+  o.muscle_forces_N = r.tendon_forces_N;
+  o.wall_time_s = r.wall_time_s;
+  return o;
+}
+
+results::TaskResult to_task_result(const plan::Task& task, runner::TaskOutcome&& outcome) {
+  results::TaskResult r;
+  r.task_id = task.task_id;
+  r.ok = outcome.ok;
+  r.error = std::move(outcome.error);
+  // A failed simulation has no time to fall; its steps and partial trajectory still tell how far it got.
+  if (outcome.ok) {
+    r.time_to_fall_s = outcome.time_to_fall_s;
+    r.stability_index = outcome.stability_index;
+    r.fell = outcome.fell;
+  }
+  r.wall_time_s = outcome.wall_time_s;
+  r.integrator_steps = outcome.integrator_steps;
+  r.trajectory = std::move(outcome.trajectory);
+  return r;
+}
+
+results::TaskResult failed_level_task_result(const plan::Task& task, const plan::Level& level, const runner::LevelOutcome& outcome) {
+  results::TaskResult r;
+  r.task_id = task.task_id;
+  r.error = fmt::format("not simulated: the optimisation of level {} failed ({}): {}", level.level_id, outcome.status, outcome.error);
+  return r;
+}
+
+}  // namespace stancesweep::execute

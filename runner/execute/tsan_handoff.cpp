@@ -1,0 +1,21 @@
+#include "runner/execute/tsan_handoff.h"
+
+#if defined(__SANITIZE_THREAD__)
+extern "C" {
+void __tsan_acquire(void* address);
+void __tsan_release(void* address);
+const char* __tsan_default_suppressions() { return "race_top:tbb::detail::\n"; }
+}
+#endif
+
+namespace stancesweep::execute {
+
+#if defined(__SANITIZE_THREAD__)
+void handed_over(const void* sync) { __tsan_release(const_cast<void*>(sync)); }
+void taken_over(const void* sync) { __tsan_acquire(const_cast<void*>(sync)); }
+#else
+void handed_over(const void*) {}
+void taken_over(const void*) {}
+#endif
+
+}  // namespace stancesweep::execute

@@ -1,0 +1,157 @@
+// Reports opened in a real headless Chromium (tests/results/report/headless_chromium.h):
+// every plot is in the DOM and drawn, the page logs no error and loads
+// nothing but itself, a full-page screenshot shows a drawn page, and a
+// partial sweep's banner is visible.
+//
+// Set STANCESWEEP_REPORT_ARTIFACTS to a folder to keep each store, page and
+// screenshot there for a person to look at.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "tests/results/report/headless_chromium.h"
+#include "tests/results/report/png_image.h"
+#include "tests/results/report/report_fixture.h"
+#include "tests/results/report/report_page.h"
+#include "tests/support/test_paths.h"
+
+namespace stancesweep::test {
+namespace {
+
+using nlohmann::json;
+
+// The page's stable ids: a contract (docs/report.md).
+const std::vector<std::string> kPlotIds{"plot-stability-hill", "plot-stability-srs",   "plot-overall",    "plot-activations",
+                                        "plot-group-forces",   "plot-joint-stiffness", "plot-balance-ap", "plot-balance-ml"};
+const std::vector<std::string> kSectionIds{
+    "figure-stability", "figure-overall", "figure-activations", "figure-group-forces", "figure-joint-stiffness",
+    "figure-balance",   "store-status",   "summary-table",      "levels-table",        "muscle-groups",
+    "specification",    "provenance",     "report-data"};
+constexpr int kViewportWidth_px = 1200;
+
+struct OpenedReport {
+  std::string store, page, screenshot_png;
+  json ids, plots;  // every element id in the DOM; per plot SVG: drawn size and polylines
+  json banner;      // the partial banner's text and layout; null without one
+  std::vector<std::string> problems, requests;
+};
+
+constexpr const char* kPartialBanner =
+    "(() => { const b = document.getElementById('partial-banner'); if (!b) return null; const r = b.getBoundingClientRect();"
+    " return {text: b.innerText, height: r.height, top: r.top, visible: getComputedStyle(b).display !== 'none',"
+    " figure_top: document.getElementById('figure-stability').getBoundingClientRect().top}; })()";
+
+std::string render_report(const std::string& store, const std::string& folder) {
+  std::string page = folder + "/report.html";
+  CommandResult r = run_stancesweep("report " + shell_quoted(store) + " -o " + shell_quoted(page));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return page;
+}
+
+void keep_artifacts(const OpenedReport& r, const std::string& name) {
+  const char* folder = std::getenv("STANCESWEEP_REPORT_ARTIFACTS");
+  if (!folder) return;
+  std::filesystem::create_directories(folder);
+  for (const auto& [from, suffix] : {std::pair{r.store, ".h5"}, std::pair{r.page, ".html"}})
+    std::filesystem::copy_file(from, std::string(folder) + "/" + name + suffix, std::filesystem::copy_options::overwrite_existing);
+  write_text(std::string(folder) + "/" + name + ".png", r.screenshot_png);
+}
+
+// Writes the report of `store` and opens it.
+OpenedReport open_in_chromium(const std::string& store, const std::string& folder, const std::string& name) {
+  std::string page = render_report(store, folder);
+  HeadlessChromium browser(folder);
+  browser.open("file://" + page, kViewportWidth_px, 900);
+  OpenedReport r{store,
+                 page,
+                 browser.screenshot_png(),
+                 browser.evaluate("[...document.querySelectorAll('[id]')].map(e => e.id)"),
+                 browser.evaluate("Object.fromEntries([...document.querySelectorAll('svg.plot')].map(s => [s.id, {"
+                                  "width: s.getBoundingClientRect().width, height: s.getBoundingClientRect().height, "
+                                  "polylines: s.querySelectorAll('polyline').length}]))"),
+                 browser.evaluate(kPartialBanner),
+                 browser.problems(),
+                 browser.requested_urls()};
+  keep_artifacts(r, name);
+  return r;
+}
+
+void expect_clean_load(const OpenedReport& r) {
+  for (const std::string& p : r.problems) ADD_FAILURE() << "the page reported: " << p;
+  ASSERT_FALSE(r.requests.empty()) << "the protocol should report the page's own request";
+  for (const std::string& url : r.requests) EXPECT_EQ(url, "file://" + r.page) << "the page loads nothing but itself";
+}
+
+void expect_ids(const OpenedReport& r, const std::vector<std::string>& ids) {
+  for (const std::string& id : ids) EXPECT_NE(std::find(r.ids.begin(), r.ids.end(), id), r.ids.end()) << id << " is not in the DOM";
+}
+
+// Every plot laid out at a readable size, each drawing lines unless it has nothing to show.
+void expect_drawn_plots(const OpenedReport& r, const std::vector<std::string>& without_data = {}) {
+  for (const std::string& id : kPlotIds) {
+    ASSERT_TRUE(r.plots.contains(id)) << id;
+    EXPECT_GT(r.plots[id]["width"].get<double>(), 600.0) << id;
+    EXPECT_GT(r.plots[id]["height"].get<double>(), 300.0) << id;
+    bool has_data = std::find(without_data.begin(), without_data.end(), id) == without_data.end();
+    EXPECT_EQ(r.plots[id]["polylines"].get<int>() > 0, has_data) << id;
+  }
+}
+
+// A blank or failed render is one colour; a drawn page has text, lines and
+// anti-aliasing in many colours over a fair share of its area.
+void expect_drawn_screenshot(const OpenedReport& r) {
+  RgbaImage image = decode_png(r.screenshot_png);
+  EXPECT_EQ(image.width, static_cast<std::size_t>(kViewportWidth_px));
+  EXPECT_GT(image.height, 4000u) << "the whole page, not just the viewport";
+  ImageContent content = image_content(image);
+  EXPECT_GT(content.distinct_colours, 200u);
+  EXPECT_GT(content.foreground_fraction, 0.05);
+  EXPECT_LT(content.foreground_fraction, 0.9);
+}
+
+TEST(ReportInChromium, EveryPlotIsDrawnWithoutErrorsOrNetworkLoads) {
+  std::string folder = temp_dir("browser-complete");
+  SyntheticStudy study = write_complete_store(folder);
+  OpenedReport r = open_in_chromium(study.store_path, folder, "complete");
+  expect_clean_load(r);
+  expect_ids(r, kPlotIds);
+  expect_ids(r, kSectionIds);
+  expect_drawn_plots(r);
+  expect_drawn_screenshot(r);
+  EXPECT_TRUE(r.banner.is_null()) << "a finished sweep has no partial banner";
+}
+
+TEST(ReportInChromium, APartialSweepShowsItsBannerAboveTheFigures) {
+  std::string folder = temp_dir("browser-partial");
+  SyntheticStudy study = write_partial_store(folder);
+  OpenedReport r = open_in_chromium(study.store_path, folder, "partial");
+  ASSERT_FALSE(r.banner.is_null()) << "no partial-banner element";
+  std::string text = r.banner["text"];
+  EXPECT_NE(text.find("Partial sweep"), std::string::npos) << text;
+  EXPECT_NE(text.find("simulation tasks done"), std::string::npos) << text;
+  EXPECT_TRUE(r.banner["visible"].get<bool>());
+  EXPECT_GT(r.banner["height"].get<double>(), 20.0);
+  EXPECT_LT(r.banner["top"].get<double>(), r.banner["figure_top"].get<double>()) << "the banner comes before the figures";
+  expect_clean_load(r);
+  expect_ids(r, kPlotIds);
+  expect_drawn_plots(r, {"plot-stability-srs"});  // the plan runs every hill task first
+  expect_drawn_screenshot(r);
+}
+
+TEST(ReportInChromium, AStoreMadeByTheRunCommandRenders) {
+  std::string folder = temp_dir("browser-dry-run");
+  write_text(folder + "/dry.toml", "[model]\nfile = \"" + bundled_model() +
+                                       "\"\n[coactivation]\nlevels_Nm_per_rad = [300, 600]\n"
+                                       "[perturbation]\ndisplacements_m = {start = -0.2, stop = 0.2, step = 0.1}\n");
+  CommandResult run = run_stancesweep("run " + shell_quoted(folder + "/dry.toml") + " -o " + shell_quoted(folder + "/dry.h5") +
+                                      " --dry-physics --threads 2");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  OpenedReport r = open_in_chromium(folder + "/dry.h5", folder, "dry-run");
+  expect_clean_load(r);
+  expect_ids(r, kPlotIds);
+  expect_drawn_plots(r);
+}
+
+}  // namespace
+}  // namespace stancesweep::test

@@ -1,0 +1,330 @@
+// Every point `stancesweep report` plots is the store's value: the embedded
+// data block is compared with the store read back through results::Store, and
+// the SVG with the data block (results/report/, runner/cli/report.cpp).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "results/store.h"
+#include "tests/results/report/report_fixture.h"
+#include "tests/results/report/report_page.h"
+#include "tests/support/test_paths.h"
+
+namespace stancesweep::results {
+namespace {
+
+using nlohmann::json;
+
+struct RenderedReport {
+  test::SyntheticStudy study;
+  std::string html;
+  json data;
+};
+
+RenderedReport render(test::SyntheticStudy study, const std::string& folder) {
+  std::string page = folder + "/report.html";
+  test::CommandResult r = test::run_stancesweep("report " + test::shell_quoted(study.store_path) + " -o " + test::shell_quoted(page));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::string html = test::read_text(page);
+  return {std::move(study), html, test::report_data(html)};
+}
+
+const RenderedReport& complete_report() {
+  static const RenderedReport report = [] {
+    std::string folder = test::temp_dir("report-data-complete");
+    return render(test::write_complete_store(folder), folder);
+  }();
+  return report;
+}
+
+const RenderedReport& partial_report() {
+  static const RenderedReport report = [] {
+    std::string folder = test::temp_dir("report-data-partial");
+    return render(test::write_partial_store(folder), folder);
+  }();
+  return report;
+}
+
+double y_of(const json& point) {
+  return point[1].is_null() ? kNotANumber : point[1].get<double>();
+}
+
+// The plotted value must be the stored one, bit for bit (NaN for "not done").
+void expect_same(double plotted, double stored, const std::string& what) {
+  if (std::isnan(stored)) EXPECT_TRUE(std::isnan(plotted)) << what << ": plotted " << plotted << " where the store has no value";
+  else EXPECT_EQ(plotted, stored) << what;
+}
+
+const json& series_with_key(const json& plot, const std::string& key) {
+  for (const json& s : plot["series"])
+    if (s["key"] == key) return s;
+  static const json none = json::object({{"points", json::array()}});
+  ADD_FAILURE() << "no series " << key << " in " << plot["title"];
+  return none;
+}
+
+// Targets ascending, as every "vs target" plot's x.
+std::vector<LevelRecord> target_levels(const Store& store) {
+  std::vector<LevelRecord> levels;
+  for (const LevelRecord& l : store.levels())
+    if (!l.definition.is_base) levels.push_back(l);
+  std::sort(levels.begin(), levels.end(), [](const LevelRecord& a, const LevelRecord& b) {
+    return a.definition.target_knee_stiffness_Nm_per_rad < b.definition.target_knee_stiffness_Nm_per_rad;
+  });
+  return levels;
+}
+
+double level_value(const LevelRecord& level, double value) {
+  return level.state.status == RowStatus::Done ? value : kNotANumber;
+}
+
+// A "vs target" series: x the targets ascending, y value(level) where the level is done.
+template <typename Value>
+void expect_over_targets(const json& series, const std::vector<LevelRecord>& levels, Value value) {
+  ASSERT_EQ(series["points"].size(), levels.size()) << series["key"];
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    std::string what = fmt::format("{} at {}", series["key"].get<std::string>(), levels[i].definition.level_id);
+    EXPECT_EQ(series["points"][i][0].get<double>(), levels[i].definition.target_knee_stiffness_Nm_per_rad) << what;
+    expect_same(y_of(series["points"][i]), value(levels[i]), what);
+  }
+}
+
+// What the SVG draws for every series of a plot: a polyline per run of points with values.
+void expect_svg_draws_the_data(const RenderedReport& r, const std::string& plot_id) {
+  std::string svg = test::svg_element(r.html, plot_id);
+  ASSERT_FALSE(svg.empty()) << plot_id;
+  for (const json& s : r.data["plots"][plot_id]["series"])
+    EXPECT_EQ(test::polyline_vertex_counts(svg, s["key"]), test::runs_with_values(s["points"])) << plot_id << " " << s["key"];
+}
+
+std::size_t muscle_index(const Store& store, const std::string& name) {
+  const std::vector<std::string>& names = store.definition().muscle_names;
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+void expect_stability_points(const RenderedReport& r) {
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  std::size_t points = 0;
+  for (const char* model : {"hill", "srs"}) {
+    const json& plot = r.data["plots"][std::string("plot-stability-") + model];
+    for (const json& s : plot["series"]) {
+      ASSERT_EQ(s["task_ids"].size(), s["points"].size());
+      for (std::size_t i = 0; i < s["points"].size(); ++i, ++points) {
+        TaskRecord task = store.task(s["task_ids"][i].get<std::int64_t>());
+        std::string what = fmt::format("task {} of {}", task.definition.task_id, task.definition.config_id);
+        EXPECT_EQ(task.definition.config_id, s["key"]) << what;
+        EXPECT_EQ(s["points"][i][0].get<double>(), task.definition.displacement_m) << what;
+        expect_same(y_of(s["points"][i]), task.state.status == RowStatus::Done ? task.result.stability_index : kNotANumber, what);
+        if (i > 0) {
+          EXPECT_LT(s["points"][i - 1][0].get<double>(), s["points"][i][0].get<double>()) << "displacements ascending";
+        }
+      }
+    }
+    expect_svg_draws_the_data(r, std::string("plot-stability-") + model);
+  }
+  EXPECT_EQ(points, store.definition().tasks.size()) << "every task is a point of its configuration's curve";
+}
+
+void expect_overall_points(const RenderedReport& r) {
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  std::map<std::string, double> area_m;
+  for (const OverallRecord& o : store.overall()) area_m[o.config_id] = o.stability.area_m;
+  const json& plot = r.data["plots"]["plot-overall"];
+  for (const char* model : {"hill", "srs"}) {
+    expect_over_targets(series_with_key(plot, model), target_levels(store),
+                        [&](const LevelRecord& l) { return area_m.at(std::string(model) + "-" + l.definition.level_id); });
+    double base_m = area_m.at(std::string(model) + "-base");
+    auto base_line = std::find_if(plot["references"].begin(), plot["references"].end(),
+                                  [&](const json& line) { return line["label"] == std::string(model) + " base level"; });
+    if (std::isnan(base_m)) {
+      EXPECT_EQ(base_line, plot["references"].end()) << "a base level whose tasks are not all done is not marked";
+    } else {
+      ASSERT_NE(base_line, plot["references"].end()) << model;
+      EXPECT_EQ((*base_line)["value"].get<double>(), base_m);
+    }
+  }
+  expect_svg_draws_the_data(r, "plot-overall");
+}
+
+// The muscles shown are exactly those above 10 % at the highest level done.
+void expect_activation_points(const RenderedReport& r, const std::string& highest_done) {
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  LevelRecord highest = store.level(highest_done);
+  ASSERT_EQ(highest.state.status, RowStatus::Done);
+  std::vector<std::string> expected;
+  for (std::size_t m = 0; m < highest.result.activations.size(); ++m)
+    if (highest.result.activations[m] > 0.10) expected.push_back(store.definition().muscle_names[m]);
+  ASSERT_FALSE(expected.empty());
+  const json& plot = r.data["plots"]["plot-activations"];
+  std::vector<std::string> shown;
+  for (const json& s : plot["series"]) shown.push_back(s["key"]);
+  EXPECT_EQ(shown, expected);
+  for (const std::string& muscle : expected) {
+    std::size_t m = muscle_index(store, muscle);
+    expect_over_targets(series_with_key(plot, muscle), target_levels(store), [m](const LevelRecord& l) {
+      return level_value(l, l.result.activations.empty() ? kNotANumber : l.result.activations[m]);
+    });
+  }
+  expect_svg_draws_the_data(r, "plot-activations");
+}
+
+void expect_group_force_points(const RenderedReport& r) {
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  const json& groups = r.data["muscle_groups"]["groups"];
+  ASSERT_EQ(groups.size(), 6u) << r.data["muscle_groups"].dump();
+  for (const json& g : groups) {
+    ASSERT_FALSE(g["muscles"].empty()) << g["key"];
+    std::vector<std::size_t> members;
+    for (const json& name : g["muscles"]) members.push_back(muscle_index(store, name));
+    const json& series = series_with_key(r.data["plots"]["plot-group-forces"], g["key"]);
+    for (std::size_t i = 0; i < series["points"].size(); ++i) {
+      LevelRecord level = target_levels(store)[i];
+      if (level.state.status != RowStatus::Done) {
+        EXPECT_TRUE(series["points"][i][1].is_null()) << g["key"];
+        continue;
+      }
+      double sum_N = 0.0;
+      for (std::size_t m : members) sum_N += level.result.tendon_forces_N.at(m);
+      EXPECT_DOUBLE_EQ(y_of(series["points"][i]), sum_N / static_cast<double>(members.size()))
+          << g["key"] << " at " << level.definition.level_id;
+    }
+  }
+  expect_svg_draws_the_data(r, "plot-group-forces");
+}
+
+void expect_joint_stiffness_points(const RenderedReport& r) {
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  const json& plot = r.data["plots"]["plot-joint-stiffness"];
+  std::vector<LevelRecord> levels = target_levels(store);
+  expect_over_targets(series_with_key(plot, "hip_SRS"), levels,
+                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_srs.hip_Nm_per_rad); });
+  expect_over_targets(series_with_key(plot, "knee_SRS"), levels,
+                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_srs.knee_Nm_per_rad); });
+  expect_over_targets(series_with_key(plot, "ankle_SRS"), levels,
+                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_srs.ankle_Nm_per_rad); });
+  expect_over_targets(series_with_key(plot, "hip_Hill"), levels,
+                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_hill.hip_Nm_per_rad); });
+  expect_over_targets(series_with_key(plot, "knee_Hill"), levels,
+                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_hill.knee_Nm_per_rad); });
+  expect_over_targets(series_with_key(plot, "ankle_Hill"), levels,
+                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_hill.ankle_Nm_per_rad); });
+  expect_over_targets(series_with_key(plot, "target"), levels,
+                      [](const LevelRecord& l) { return l.definition.target_knee_stiffness_Nm_per_rad; });
+  expect_svg_draws_the_data(r, "plot-joint-stiffness");
+}
+
+// The balance task is the first task (store order) that fell; its COM and BOS are the trajectory's.
+void expect_balance_points(const RenderedReport& r) {
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  std::vector<TaskRecord> tasks = store.tasks();
+  auto fell =
+      std::find_if(tasks.begin(), tasks.end(), [](const TaskRecord& t) { return t.state.status == RowStatus::Done && t.result.fell; });
+  ASSERT_NE(fell, tasks.end());
+  ASSERT_EQ(r.data["balance_task"]["task_id"].get<std::int64_t>(), fell->definition.task_id);
+  EXPECT_EQ(r.data["balance_task"]["chosen_because"], "the first task that fell");
+  simulate::Trajectory t = store.trajectory(fell->definition.task_id);
+  std::size_t max_vertices = static_cast<std::size_t>(store.definition().trajectory_layout.max_bos_vertices);
+  const json& ap = r.data["plots"]["plot-balance-ap"];
+  const json& ml = r.data["plots"]["plot-balance-ml"];
+  ASSERT_EQ(series_with_key(ap, "com")["points"].size(), t.samples);
+  for (std::size_t i = 0; i < t.samples; ++i) {
+    double front_m = -INFINITY, right_m = -INFINITY;
+    for (std::size_t v = 0; v < static_cast<std::size_t>(t.bos_vertices[i]); ++v) {
+      front_m = std::max(front_m, t.bos_m[(i * max_vertices + v) * 2]);
+      right_m = std::max(right_m, t.bos_m[(i * max_vertices + v) * 2 + 1]);
+    }
+    EXPECT_EQ(series_with_key(ap, "com")["points"][i][0].get<double>(), t.time_s[i]);
+    expect_same(y_of(series_with_key(ap, "com")["points"][i]), t.com_m[3 * i], "COM x");
+    expect_same(y_of(series_with_key(ml, "com")["points"][i]), t.com_m[3 * i + 2], "COM z");
+    expect_same(y_of(series_with_key(ap, "bos_max")["points"][i]), front_m, "BOS front edge");
+    expect_same(y_of(series_with_key(ml, "bos_max")["points"][i]), right_m, "BOS right edge");
+    expect_same(y_of(series_with_key(ap, "platform")["points"][i]), t.platform_m[i], "platform");
+  }
+  auto fall_line = std::find_if(ap["references"].begin(), ap["references"].end(),
+                                [](const json& l) { return l["axis"] == "vertical" && l["value"] != 0.0; });
+  ASSERT_NE(fall_line, ap["references"].end());
+  EXPECT_EQ((*fall_line)["value"].get<double>(), fell->result.time_to_fall_s);
+  expect_svg_draws_the_data(r, "plot-balance-ap");
+}
+
+TEST(ReportData, StabilityPointsAreTheStoredStabilityIndices) {
+  expect_stability_points(complete_report());
+}
+TEST(ReportData, OverallPointsAreTheStoredOverallStability) {
+  expect_overall_points(complete_report());
+}
+TEST(ReportData, ActivationPointsAreTheStoredActivations) {
+  expect_activation_points(complete_report(), "k900");
+}
+TEST(ReportData, GroupForcesAreMeansOfTheStoredTendonForces) {
+  expect_group_force_points(complete_report());
+}
+TEST(ReportData, JointStiffnessPointsAreTheStoredAchievedStiffness) {
+  expect_joint_stiffness_points(complete_report());
+}
+TEST(ReportData, BalancePointsAreTheStoredTrajectory) {
+  expect_balance_points(complete_report());
+}
+
+// A store the runner wrote (its stand-in physics): the report plots what it stored, too.
+TEST(ReportData, AStoreMadeByTheRunCommandIsPlottedAsStored) {
+  std::string folder = test::temp_dir("report-data-dry-run");
+  test::write_text(folder + "/dry.toml", "[model]\nfile = \"" + test::bundled_model() +
+                                             "\"\n[coactivation]\nlevels_Nm_per_rad = [300, 600]\n"
+                                             "[perturbation]\ndisplacements_m = {start = -0.2, stop = 0.2, step = 0.1}\n");
+  test::CommandResult run = test::run_stancesweep("run " + test::shell_quoted(folder + "/dry.toml") + " -o " +
+                                                  test::shell_quoted(folder + "/dry.h5") + " --dry-physics --threads 2");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  RenderedReport r = render({folder + "/dry.h5", {}, {}, {}}, folder);
+  expect_stability_points(r);
+  expect_overall_points(r);
+  expect_activation_points(r, "k600");
+  expect_group_force_points(r);
+  expect_joint_stiffness_points(r);
+  expect_balance_points(r);
+}
+
+TEST(ReportData, ACompleteStoreIsNotReportedAsPartial) {
+  const RenderedReport& r = complete_report();
+  EXPECT_FALSE(r.data["store"]["partial"].get<bool>());
+  EXPECT_EQ(r.html.find("id=\"partial-banner\""), std::string::npos);
+  EXPECT_EQ(r.data["store"]["tasks"]["done"].get<std::size_t>(), r.study.definition.tasks.size());
+}
+
+TEST(ReportData, APartialStoresPointsAreItsCommittedValuesAndGapsElsewhere) {
+  const RenderedReport& r = partial_report();
+  expect_stability_points(r);
+  expect_overall_points(r);
+  expect_activation_points(r, "k750");  // k900 is still pending
+  expect_group_force_points(r);
+  expect_joint_stiffness_points(r);
+  expect_balance_points(r);
+}
+
+TEST(ReportData, APartialStoreSaysWhatIsDone) {
+  const RenderedReport& r = partial_report();
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  StageCounts tasks = store.task_counts(), levels = store.level_counts();
+  ASSERT_GT(tasks.pending, 0u);
+  ASSERT_EQ(tasks.failed, 2u);
+  EXPECT_TRUE(r.data["store"]["partial"].get<bool>());
+  EXPECT_EQ(r.data["store"]["tasks"]["done"].get<std::size_t>(), tasks.done);
+  EXPECT_EQ(r.data["store"]["tasks"]["pending"].get<std::size_t>(), tasks.pending);
+  EXPECT_EQ(r.data["store"]["levels"]["pending"].get<std::size_t>(), levels.pending);
+  std::size_t banner = r.html.find("id=\"partial-banner\"");
+  ASSERT_NE(banner, std::string::npos);
+  std::string text = r.html.substr(banner, r.html.find("</div>", banner) - banner);
+  EXPECT_NE(text.find("Partial sweep"), std::string::npos) << text;
+  EXPECT_NE(text.find(fmt::format("{} of {} simulation tasks done ({} failed, {} pending)", tasks.done, tasks.total, tasks.failed,
+                                  tasks.pending)),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find(fmt::format("{} of {} optimisation levels done", levels.done, levels.total)), std::string::npos) << text;
+  EXPECT_NE(r.html.find("id=\"failures-banner\""), std::string::npos) << "failed tasks are announced too";
+}
+
+}  // namespace
+}  // namespace stancesweep::results

@@ -1,0 +1,22 @@
+# Tests of the sweep's execution (runner/execute/), the dry physics and the
+# run / optimize / resume / simulate commands.
+add_library(ss_execute_test_fixture STATIC execute_fixture.cpp)
+target_link_libraries(ss_execute_test_fixture PUBLIC ss_results ss_spec ss_test_support stancesweep_flags PRIVATE fmt::fmt)
+
+ss_add_test(test_execute_study_definition SOURCES study_definition_test.cpp LIBS ss_execute ss_execute_test_fixture)
+ss_add_test(test_execute_dry_physics SOURCES dry_physics_test.cpp LIBS ss_physics ss_execute_test_fixture)
+ss_add_test(test_execute_result_writer SOURCES result_writer_test.cpp LIBS ss_execute ss_execute_test_fixture LABELS concurrency)
+ss_add_test(test_execute_progress SOURCES progress_test.cpp LIBS ss_execute)
+ss_add_test(test_execute_stored_study SOURCES stored_study_test.cpp LIBS ss_execute ss_execute_test_fixture)
+ss_add_test(test_execute_executor SOURCES executor_test.cpp LIBS ss_execute ss_physics ss_execute_test_fixture LABELS concurrency)
+ss_add_test(test_execute_determinism SOURCES executor_concurrency_test.cpp LIBS ss_execute ss_physics ss_execute_test_fixture
+            LABELS concurrency)
+ss_add_test(test_execute_run_cli SOURCES run_cli_test.cpp LIBS ss_execute_test_fixture nlohmann_json::nlohmann_json)
+ss_add_test(test_execute_cli_determinism SOURCES cli_determinism_test.cpp LIBS ss_execute_test_fixture fmt::fmt LABELS concurrency)
+
+# kill -9 at 20 random instants of a dry sweep of about 30 s, resuming in between
+# (tools/kill_test.sh): the final tables equal an uninterrupted run's.
+add_test(NAME test_execute_kill COMMAND ${PROJECT_SOURCE_DIR}/tools/kill_test.sh --dry-physics --threads 2 $<TARGET_FILE:stancesweep>
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.toml)
+set_tests_properties(test_execute_kill PROPERTIES LABELS slow TIMEOUT 900
+                     ENVIRONMENT "STANCESWEEP_DRY_LEVEL_COST_US=400000;STANCESWEEP_DRY_TASK_COST_US=40000")
