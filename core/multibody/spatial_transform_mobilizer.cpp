@@ -22,19 +22,33 @@ SpatialTransformMobilizer::SpatialTransformMobilizer(SimbodyMatterSubsystem& mat
 }
 
 // Simbody asks for H while it realizes Position, before the State reaches that
-// stage, so the caches live at Topology stage, stamped with the q (and u) they
-// hold: a stale entry is recognised whatever order Simbody calls us in.
+// stage, so the cache lives at Topology stage, stamped with the q (and u) it
+// holds: a stale entry is recognised whatever order Simbody calls us in.
 void SpatialTransformMobilizer::realizeTopology(State& state) const {
-  position_cache_ = state.allocateCacheEntry(subsystem_, Stage::Topology, new Value<Kinematics>());
-  velocity_cache_ = state.allocateCacheEntry(subsystem_, Stage::Topology, new Value<Rates>());
+  cache_ = state.allocateCacheEntry(subsystem_, Stage::Topology, new Value<Cache>());
 }
 
-const Real* SpatialTransformMobilizer::q_of(const State& s) const {
-  return &s.getQ()[matter_->getMobilizedBody(mobod_).getFirstQIndex(s)];
+// Modelling options (Euler angles or quaternions elsewhere in the tree) move
+// our q and u within the State: find them again on next use.
+void SpatialTransformMobilizer::realizeModel(State& state) const {
+  Cache& c = cache(state);
+  c.first_q = c.first_u = -1;
 }
 
-const Real* SpatialTransformMobilizer::u_of(const State& s) const {
-  return &s.getU()[matter_->getMobilizedBody(mobod_).getFirstUIndex(s)];
+// We allocated the entry, so its type is known: no dynamic_cast (Value's
+// downcast costs one in every call).
+SpatialTransformMobilizer::Cache& SpatialTransformMobilizer::cache(const State& s) const {
+  return static_cast<Value<Cache>&>(s.updCacheEntry(subsystem_, cache_)).upd();
+}
+
+const Real* SpatialTransformMobilizer::q_of(const State& s, Cache& c) const {
+  if (c.first_q < 0) c.first_q = matter_->getMobilizedBody(mobod_).getFirstQIndex(s);
+  return &s.getQ()[c.first_q];
+}
+
+const Real* SpatialTransformMobilizer::u_of(const State& s, Cache& c) const {
+  if (c.first_u < 0) c.first_u = matter_->getMobilizedBody(mobod_).getFirstUIndex(s);
+  return &s.getU()[c.first_u];
 }
 
 bool SpatialTransformMobilizer::same(const std::array<double, 6>& stamp, const Real* values) const {
@@ -43,43 +57,45 @@ bool SpatialTransformMobilizer::same(const std::array<double, 6>& stamp, const R
   return true;
 }
 
-double SpatialTransformMobilizer::axis_value(int k, const Real* q) const {
-  const Axis& a = axes_[k];
-  return a.function.value(a.coordinate < 0 ? 0.0 : q[a.coordinate]);
-}
-
-SpatialTransformMobilizer::Kinematics SpatialTransformMobilizer::kinematics_from_q(const Real* q) const {
-  Kinematics kin;
+void SpatialTransformMobilizer::kinematics_from_q(const Real* q, Kinematics& kin) const {
+  double value[6];
   for (int k = 0; k < 6; ++k) {
-    if (axes_[k].coordinate < 0) continue;
-    model::FunctionValue v = axes_[k].function.evaluate(q[axes_[k].coordinate]);
+    const Axis& a = axes_[k];
+    if (a.coordinate < 0) {
+      value[k] = a.function.value(0.0);
+      kin.slope[k] = kin.curvature[k] = 0.0;
+      continue;
+    }
+    const model::FunctionValue v = a.function.evaluate(q[a.coordinate]);
+    value[k] = v.f;
     kin.slope[k] = v.df;
     kin.curvature[k] = v.ddf;
   }
   // Each rotation turns about its axis as the rotations before it left it.
-  const Rotation R1(axis_value(0, q), axes_[0].axis);
+  const Rotation R1(value[0], axes_[0].axis), R2(value[1], axes_[1].axis), R3(value[2], axes_[2].axis);
   kin.w[0] = Vec3(axes_[0].axis);
   kin.w[1] = R1 * Vec3(axes_[1].axis);
-  kin.w[2] = R1 * (Rotation(axis_value(1, q), axes_[1].axis) * Vec3(axes_[2].axis));
-  return kin;
+  kin.w[2] = R1 * (R2 * Vec3(axes_[2].axis));
+  const Vec3 p = value[3] * Vec3(axes_[3].axis) + value[4] * Vec3(axes_[4].axis) + value[5] * Vec3(axes_[5].axis);
+  kin.X_FM = Transform(R1 * R2 * R3, p);
+  for (int i = 0; i < nu_; ++i) kin.h[i] = h_column(kin, i);
+  std::copy(q, q + nu_, kin.q.begin());
+  kin.valid = true;
 }
 
-const SpatialTransformMobilizer::Kinematics& SpatialTransformMobilizer::kinematics(const State& s) const {
-  Kinematics& cached = Value<Kinematics>::updDowncast(s.updCacheEntry(subsystem_, position_cache_)).upd();
-  const Real* q = q_of(s);
-  if (cached.valid && same(cached.q, q)) return cached;
-  cached = kinematics_from_q(q);
-  std::copy(q, q + nu_, cached.q.begin());
-  cached.valid = true;
-  return cached;
+const SpatialTransformMobilizer::Kinematics& SpatialTransformMobilizer::kinematics(const State& s, Cache& c) const {
+  const Real* q = q_of(s, c);
+  if (!(c.kinematics.valid && same(c.kinematics.q, q))) kinematics_from_q(q, c.kinematics);
+  return c.kinematics;
 }
 
 const SpatialTransformMobilizer::Rates& SpatialTransformMobilizer::rates(const State& s) const {
-  Rates& cached = Value<Rates>::updDowncast(s.updCacheEntry(subsystem_, velocity_cache_)).upd();
-  const Real* q = q_of(s);
-  const Real* u = u_of(s);
+  Cache& c = cache(s);
+  const Real* q = q_of(s, c);
+  const Real* u = u_of(s, c);
+  Rates& cached = c.rates;
   if (cached.valid && same(cached.q, q) && same(cached.u, u)) return cached;
-  const Kinematics& kin = kinematics(s);
+  const Kinematics& kin = kinematics(s, c);
   for (int i = 0; i < nu_; ++i) cached.hdot[i] = hdot_column(kin, u, i);
   std::copy(q, q + nu_, cached.q.begin());
   std::copy(u, u + nu_, cached.u.begin());
@@ -87,12 +103,13 @@ const SpatialTransformMobilizer::Rates& SpatialTransformMobilizer::rates(const S
   return cached;
 }
 
-Transform SpatialTransformMobilizer::calcMobilizerTransformFromQ(const State&, int, const Real* q) const {
-  Rotation R = Rotation(axis_value(0, q), axes_[0].axis) * Rotation(axis_value(1, q), axes_[1].axis) *
-               Rotation(axis_value(2, q), axes_[2].axis);
-  Vec3 p = axis_value(3, q) * Vec3(axes_[3].axis) + axis_value(4, q) * Vec3(axes_[4].axis) +
-           axis_value(5, q) * Vec3(axes_[5].axis);
-  return Transform(R, p);
+// Simbody calls this first while it realizes Position; the rest of that
+// stage's work (H) then finds the kinematics cached. The cache is keyed by the
+// q values, so filling it from any q (the State's or not) is correct.
+Transform SpatialTransformMobilizer::calcMobilizerTransformFromQ(const State& s, int, const Real* q) const {
+  Kinematics& kin = cache(s).kinematics;
+  if (!(kin.valid && same(kin.q, q))) kinematics_from_q(q, kin);
+  return kin.X_FM;
 }
 
 // Column i of H: the spatial velocity of M in F (angular, linear; in F) per unit u_i.
@@ -125,16 +142,16 @@ SpatialVec SpatialTransformMobilizer::hdot_column(const Kinematics& kin, const R
 }
 
 SpatialVec SpatialTransformMobilizer::multiplyByHMatrix(const State& s, int nu, const Real* u) const {
-  const Kinematics& kin = kinematics(s);
+  const Kinematics& kin = kinematics(s, cache(s));
   SpatialVec V(Vec3(0), Vec3(0));
-  for (int i = 0; i < nu; ++i) V += h_column(kin, i) * u[i];
+  for (int i = 0; i < nu; ++i) V += kin.h[i] * u[i];
   return V;
 }
 
 void SpatialTransformMobilizer::multiplyByHTranspose(const State& s, const SpatialVec& F, int nu, Real* f) const {
-  const Kinematics& kin = kinematics(s);
+  const Kinematics& kin = kinematics(s, cache(s));
   for (int i = 0; i < nu; ++i) {
-    const SpatialVec h = h_column(kin, i);
+    const SpatialVec& h = kin.h[i];
     f[i] = ~h[0] * F[0] + ~h[1] * F[1];
   }
 }

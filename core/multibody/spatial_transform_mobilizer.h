@@ -31,6 +31,7 @@ class SpatialTransformMobilizer : public SimTK::MobilizedBody::Custom::Implement
   void setQToFitTransform(const SimTK::State&, const SimTK::Transform&, int, SimTK::Real*) const override {}
   void setUToFitVelocity(const SimTK::State&, const SimTK::SpatialVec&, int, SimTK::Real*) const override {}
   void realizeTopology(SimTK::State& state) const override;
+  void realizeModel(SimTK::State& state) const override;
 
  private:
   struct Axis {
@@ -45,6 +46,8 @@ class SpatialTransformMobilizer : public SimTK::MobilizedBody::Custom::Implement
     std::array<SimTK::Vec3, 3> w;    // rotation axes in F after the preceding rotations
     std::array<double, 6> slope{};   // df/dq of each axis
     std::array<double, 6> curvature{};  // d2f/dq2
+    std::array<SimTK::SpatialVec, 6> h;  // the columns of H
+    SimTK::Transform X_FM;               // the mobilizer transform
   };
   // Velocity-level: the columns of dH/dt at the state's speeds, cached too.
   struct Rates {
@@ -52,17 +55,26 @@ class SpatialTransformMobilizer : public SimTK::MobilizedBody::Custom::Implement
     bool valid = false;
     std::array<SimTK::SpatialVec, 6> hdot;
   };
-  Kinematics kinematics_from_q(const SimTK::Real* q) const;
-  const Kinematics& kinematics(const SimTK::State& s) const;
+  // Both levels in one cache entry (one lookup per call), with where this
+  // mobilizer's q and u start in the State: found on first use after every
+  // realizeModel (which may change the layout) and kept until the next.
+  struct Cache {
+    int first_q = -1, first_u = -1;
+    Kinematics kinematics;
+    Rates rates;
+  };
+  Cache& cache(const SimTK::State& s) const;
+  // Everything position-level at q, into `kin` (stamped with q).
+  void kinematics_from_q(const SimTK::Real* q, Kinematics& kin) const;
+  const Kinematics& kinematics(const SimTK::State& s, Cache& c) const;
   const Rates& rates(const SimTK::State& s) const;
-  double axis_value(int k, const SimTK::Real* q) const;
   // Column i of H and of its time derivative (given speeds u).
   SimTK::SpatialVec h_column(const Kinematics& kin, int i) const;
   SimTK::SpatialVec hdot_column(const Kinematics& kin, const SimTK::Real* u, int i) const;
   std::array<double, 3> rotation_rates(const Kinematics& kin, const SimTK::Real* u) const;
 
-  const SimTK::Real* q_of(const SimTK::State& s) const;
-  const SimTK::Real* u_of(const SimTK::State& s) const;
+  const SimTK::Real* q_of(const SimTK::State& s, Cache& c) const;
+  const SimTK::Real* u_of(const SimTK::State& s, Cache& c) const;
   bool same(const std::array<double, 6>& stamp, const SimTK::Real* values) const;
 
   std::vector<Axis> axes_;  // 6: rotations then translations
@@ -71,7 +83,7 @@ class SpatialTransformMobilizer : public SimTK::MobilizedBody::Custom::Implement
   SimTK::SubsystemIndex subsystem_;
   SimTK::MobilizedBodyIndex mobod_;
   // Assigned once while the topology is realized, before any simulation starts.
-  mutable SimTK::CacheEntryIndex position_cache_, velocity_cache_;
+  mutable SimTK::CacheEntryIndex cache_;
 };
 
 }  // namespace stancesweep::multibody
