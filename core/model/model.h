@@ -262,4 +262,10 @@ struct Model {
   double total_mass() const;
 };
 
+// Coordinates of joints that no muscle spans (no muscle has path points on
+// bodies on both sides of the joint), in index order. Root joints (those whose
+// parent is ground) are not listed. Muscles cannot hold such a coordinate in a
+// static equilibrium, so the stance model locks them (docs/optimisation.md).
+std::vector<int> coordinates_no_muscle_spans(const Model& model);
+
 }  // namespace stancesweep::model

@@ -24,10 +24,18 @@ class FallDetector : public TriggeredEventHandler {
   const StanceModel& model_;
 };
 
+model::Model with_locks(model::Model model, const StanceModelSettings& settings) {
+  for (int c : settings.locked_coordinates) {
+    model.coordinates.at(c).locked = true;
+    model.coordinates[c].default_value = settings.posture.at(c);
+  }
+  return model;
+}
+
 }  // namespace
 
 StanceModel::StanceModel(const model::Model& model, const StanceModelSettings& settings)
-    : settings_(settings), system_(std::make_unique<multibody::ModelSystem>(model)) {
+    : settings_(settings), system_(std::make_unique<multibody::ModelSystem>(with_locks(model, settings))) {
   rig_ = rig::add_stance_rig(*system_, settings_.rig, settings_.anatomy, settings_.perturbation_duration_s,
                              settings_.posture);
   muscles_ = musculature::add_muscles(*system_, settings_.muscles);

@@ -23,6 +23,9 @@ struct StanceModelSettings {
   double perturbation_duration_s = 0.25;
   std::vector<double> posture;  // model coordinates (rad or m): feet rest flat and bushings are neutral here
   double fall_time_window_s = 1e-5;  // the fall is located within this time window (method.md: 1e-4 s)
+  // Model coordinates held at their posture value by a constraint (for example
+  // those no muscle spans: model::coordinates_no_muscle_spans).
+  std::vector<int> locked_coordinates;
 };
 
 class StanceModel {

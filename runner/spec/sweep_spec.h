@@ -27,7 +27,8 @@ inline constexpr std::array kTendonModes{TendonMode::Compliant, TendonMode::Rigi
 inline constexpr std::array kStiffnessEstimates{StiffnessEstimate::Srs, StiffnessEstimate::Hill};
 inline constexpr std::array<const char*, 2> kPostures{"stance", "model-default"};
 inline constexpr std::array<const char*, 3> kTargetJoints{"knee", "hip", "ankle"};
-inline constexpr std::array<const char*, 6> kIntegrators{"rk-merson", "rk3", "rk2", "rk38", "verlet", "cpodes"};
+// Exactly the names simulate::integrator_names() accepts, in its order.
+inline constexpr std::array<const char*, 7> kIntegrators{"rk-merson", "rk-feldberg", "rk3", "rk2", "verlet", "semi-explicit-euler2", "cpodes"};
 inline constexpr std::array<const char*, 1> kPerturbationProfiles{"quintic"};
 
 // [model]
@@ -73,8 +74,8 @@ struct CoactivationSection {
   StiffnessEstimate stiffness_estimate = StiffnessEstimate::Srs;
   bool reserve_actuators = false;
   double reserve_penalty = 1.0e3;
-  double tolerance = 1.0e-10;                   // Ipopt tol
-  int max_iterations = 3000;
+  double tolerance = 1.0e-8;                    // Ipopt tol (constraints held to 1e-10 regardless)
+  int max_iterations = 1000;
 
   bool operator==(const CoactivationSection&) const = default;
 };
@@ -91,7 +92,7 @@ struct PerturbationSection {
 // [simulation]
 struct SimulationSection {
   double t_end_s = 2.0;
-  std::string integrator = "rk-merson";  // rk-merson, rk3, rk2, rk38, verlet, cpodes
+  std::string integrator = "rk-merson";  // one of kIntegrators
   double accuracy = 1.0e-9;
   double max_step_s = 0.01;
   double output_rate_Hz = 100.0;

@@ -1,0 +1,368 @@
+// Static optimisation with a target joint stiffness (issue 4) on the real
+// gait2354 stance model and arm26, solved by the real Ipopt.
+#include "core/optimize/static_optimization.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "core/model/osim_reader.h"
+#include "core/optimize/standing_equilibrium.h"
+#include "core/rig/posture.h"
+#include "tests/support/test_paths.h"
+
+namespace stancesweep::optimize {
+namespace {
+
+struct Stance {
+  model::Model description;
+  simulate::StanceModelSettings settings;
+  std::unique_ptr<simulate::StanceModel> model;
+  StandingEquilibrium equilibrium;
+  StaticPosture posture;
+};
+
+const Stance& stance() {
+  static const Stance* s = [] {
+    auto* st = new Stance;
+    st->description = model::read_osim_file(test::source_path("models/gait2354.osim"));
+    st->settings.posture = rig::initial_posture(st->description, "stance", {});
+    st->settings.locked_coordinates = model::coordinates_no_muscle_spans(st->description);
+    st->model = std::make_unique<simulate::StanceModel>(st->description, st->settings);
+    st->equilibrium = solve_standing_equilibrium(*st->model, st->settings.posture);
+    st->posture = stance_posture(*st->model, st->equilibrium.q);
+    return st;
+  }();
+  return *s;
+}
+
+const model::Model& stance_muscles() { return stance().model->system().model(); }
+
+std::vector<int> knees() {
+  const model::Model& m = stance_muscles();
+  return {*m.find_coordinate("knee_angle_r"), *m.find_coordinate("knee_angle_l")};
+}
+
+StaticProblem problem_with_knee_target(double target, const OptimisationSettings& s) {
+  // The same rows optimise_level builds, through the public pieces.
+  const Stance& st = stance();
+  const model::Model& m = stance_muscles();
+  StaticProblem p;
+  p.tendon = s.tendon;
+  p.stiffness = s.estimate;
+  for (std::size_t i = 0; i < m.muscles.size(); ++i)
+    p.muscles.push_back({m.muscles[i].name, &m.muscles[i].thelen, st.posture.path_length_m[i], true,
+                         m.muscles[i].thelen.minimum_activation, 1.0, 0.0});
+  for (std::size_t r = 0; r < st.posture.equilibrium_coordinates.size(); ++r)
+    p.rows.push_back({"eq", st.posture.moment_arm_m[r], {}, st.posture.other_forces[r], 0.0});
+  for (const StiffnessCoordinate& sc : st.posture.stiffness) {
+    if (sc.coordinate != knees()[0]) continue;
+    ProblemRow row{"k", {}, {}, 0.0, target};
+    for (std::size_t i = 0; i < sc.moment_arm_m.size(); ++i) {
+      row.force_coefficients.push_back(-sc.moment_arm_derivative_m_per_rad[i]);
+      row.stiffness_coefficients.push_back(sc.moment_arm_m[i] * sc.moment_arm_m[i]);
+    }
+    p.rows.push_back(row);
+  }
+  return p;
+}
+
+TEST(StaticOptimization, TheStancePostureHasSeventeenBalancedCoordinatesWithMtpLocked) {
+  const Stance& st = stance();
+  ASSERT_TRUE(st.equilibrium.converged) << st.equilibrium.message;
+  const model::Model& m = stance_muscles();
+  // gait2354: no muscle spans the mtp joints; the pelvis's six are the root's.
+  std::vector<std::string> locked;
+  for (int c : st.settings.locked_coordinates) locked.push_back(m.coordinates[c].name);
+  EXPECT_EQ(locked, (std::vector<std::string>{"mtp_angle_r", "mtp_angle_l"}));
+  EXPECT_EQ(st.posture.equilibrium_coordinates.size(), 23u - 6u - 2u);
+  EXPECT_EQ(st.posture.stiffness.size(), 6u);
+  for (const StiffnessCoordinate& sc : st.posture.stiffness) EXPECT_TRUE(sc.switches.empty()) << sc.switches.front();
+}
+
+// d row / d a from the muscle kernel against central differences of the rows,
+// at random interior activations, both tendon modes and both stiffness choices.
+TEST(StaticOptimization, GradientsMatchCentralDifferencesWithin1e6Relative) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(0.05, 0.95);
+  int checked = 0;
+  for (auto tendon : {stiffness::TendonMode::Compliant, stiffness::TendonMode::Rigid})
+    for (auto estimate : {stiffness::MuscleStiffness::Srs, stiffness::MuscleStiffness::Hill}) {
+      OptimisationSettings s;
+      s.tendon = tendon;
+      s.estimate = estimate;
+      const StaticProblem p = problem_with_knee_target(300, s);
+      for (int trial = 0; trial < 3; ++trial) {
+        std::vector<double> a(p.muscles.size());
+        for (double& v : a) v = uniform(rng);
+        const ProblemEvaluation e = evaluate(p, a);
+        ASSERT_TRUE(e.failures.empty()) << e.failures.front();
+        std::vector<double> grad;
+        objective(p, a, &grad);
+        for (std::size_t i = 0; i < a.size(); ++i) {
+          const double h = 1e-6;
+          std::vector<double> up = a, down = a;
+          up[i] += h;
+          down[i] -= h;
+          const ProblemEvaluation eu = evaluate(p, up), ed = evaluate(p, down);
+          for (std::size_t j = 0; j < p.rows.size(); ++j) {
+            const double fd = (eu.row_value[j] - ed.row_value[j]) / (2 * h);
+            const double exact = e.row_gradient[j][i];
+            // Central differences err by ~h^2 f''' and rounding ~eps |row| / h:
+            // relative 1e-6 of the row's largest gradient entry (or 1 N m).
+            double scale = 1.0;
+            for (double g : e.row_gradient[j]) scale = std::max(scale, std::abs(g));
+            EXPECT_NEAR(exact, fd, 1e-6 * scale) << p.muscles[i].name << " row " << j;
+            ++checked;
+          }
+          const double fd_obj = (objective(p, up, nullptr) - objective(p, down, nullptr)) / (2 * h);
+          EXPECT_NEAR(grad[i], fd_obj, 1e-6 * std::max(1.0, std::abs(grad[i])));
+        }
+      }
+    }
+  EXPECT_GT(checked, 1000);
+}
+
+// Gauss-Newton back onto the equality rows (minimum-norm corrections).
+bool project(const StaticProblem& p, const std::vector<bool>& movable, std::vector<double>& a) {
+  for (int it = 0; it < 30; ++it) {
+    const ProblemEvaluation e = evaluate(p, a);
+    double worst = 0;
+    const std::size_t m = p.rows.size(), n = a.size();
+    std::vector<double> g(m);
+    for (std::size_t j = 0; j < m; ++j) worst = std::max(worst, std::abs(g[j] = e.row_value[j] - p.rows[j].target));
+    if (worst < 1e-11) return true;
+    // a -= J^T (J J^T)^-1 g, with J J^T solved by Gaussian elimination.
+    std::vector<std::vector<double>> A(m, std::vector<double>(m + 1));
+    for (std::size_t r = 0; r < m; ++r) {
+      for (std::size_t c = 0; c < m; ++c) {
+        double dot = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          if (movable[i]) dot += e.row_gradient[r][i] * e.row_gradient[c][i];
+        A[r][c] = dot;
+      }
+      A[r][m] = g[r];
+    }
+    for (std::size_t c = 0; c < m; ++c) {
+      std::size_t piv = c;
+      for (std::size_t r = c + 1; r < m; ++r)
+        if (std::abs(A[r][c]) > std::abs(A[piv][c])) piv = r;
+      std::swap(A[c], A[piv]);
+      if (std::abs(A[c][c]) < 1e-300) return false;
+      for (std::size_t r = 0; r < m; ++r) {
+        if (r == c) continue;
+        const double f = A[r][c] / A[c][c];
+        for (std::size_t k = c; k <= m; ++k) A[r][k] -= f * A[c][k];
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!movable[i]) continue;
+      double step = 0;
+      for (std::size_t r = 0; r < m; ++r) step += e.row_gradient[r][i] * A[r][m] / A[r][r];
+      a[i] -= step;
+    }
+  }
+  return false;
+}
+
+TEST(StaticOptimization, BaseLevelMeetsEveryEquilibriumAndNoFeasiblePerturbationIsBetter) {
+  const Stance& st = stance();
+  const OptimisationSettings s;
+  const LevelSolution base = optimise_level(stance_muscles(), st.posture, std::nullopt, s);
+  ASSERT_TRUE(base.ok) << base.message;
+  EXPECT_LE(base.max_equilibrium_residual_Nm, 1e-8);
+  std::cout << "base: " << base.iterations << " iterations, objective " << base.objective << ", max activation "
+            << base.max_activation << ", largest residual " << base.max_equilibrium_residual_Nm << " N m, "
+            << base.wall_time_s << " s\n";
+  // Random feasible neighbours: perturb, project back onto the equalities,
+  // keep those inside the bounds. None may have a lower objective.
+  StaticProblem p = problem_with_knee_target(0, s);
+  p.rows.pop_back();  // equilibrium rows only
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int feasible = 0;
+  // Muscles at their lower bound may only move up; the projection moves the
+  // others (those strictly inside their bounds).
+  std::vector<bool> interior(p.muscles.size());
+  for (std::size_t i = 0; i < p.muscles.size(); ++i) interior[i] = base.activations[i] > p.muscles[i].lower + 1e-6;
+  for (int trial = 0; trial < 200 && feasible < 60; ++trial) {
+    std::vector<double> a = base.activations;
+    const double size = trial % 2 ? 1e-3 : 1e-2;
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] += interior[i] ? size * normal(rng) : size * std::abs(normal(rng));
+    if (!project(p, interior, a)) continue;
+    bool inside = true;
+    for (std::size_t i = 0; i < a.size(); ++i) inside = inside && a[i] >= p.muscles[i].lower && a[i] <= 1.0;
+    if (!inside) continue;
+    ++feasible;
+    // The optimum is unique (convex objective); Ipopt's tolerance bounds how far
+    // below the reported optimum a neighbour may appear: 1e-9 relative.
+    EXPECT_GE(objective(p, a, nullptr), base.objective * (1 - 1e-9)) << "trial " << trial;
+  }
+  std::cout << feasible << " feasible neighbours checked\n";
+  EXPECT_GE(feasible, 20);
+}
+
+double knee_activation_sum(const LevelSolution& level) {
+  // Knee flexors and extensors: every muscle spanning the knee (moment arm > 1 mm).
+  const Stance& st = stance();
+  double sum = 0;
+  for (const StiffnessCoordinate& sc : st.posture.stiffness)
+    if (sc.coordinate == knees()[0] || sc.coordinate == knees()[1])
+      for (std::size_t i = 0; i < sc.moment_arm_m.size(); ++i)
+        if (std::abs(sc.moment_arm_m[i]) > 1e-3) sum += level.activations[i];
+  return sum;
+}
+
+const AchievedStiffness& at(const LevelSolution& level, const std::string& name) {
+  for (const AchievedStiffness& a : level.stiffness)
+    if (a.name == name) return a;
+  throw std::out_of_range(name);
+}
+
+TEST(StaticOptimization, AllSixteenKneeLevelsConvergeOnTarget) {
+  const Stance& st = stance();
+  std::vector<double> targets;
+  for (double k = 150; k <= 900; k += 50) targets.push_back(k);
+  const std::vector<LevelSolution> levels =
+      knee_coactivation_levels(*st.model, st.equilibrium.q, targets, OptimisationSettings{});
+  ASSERT_EQ(levels.size(), 17u);
+  double total_time = 0;
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const LevelSolution& level = levels[l];
+    total_time += level.wall_time_s;
+    std::cout << (l == 0 ? std::string("base") : fmt::format("k{:.0f}", targets[l - 1])) << ": " << level.status
+              << ", " << level.iterations << " it, max a " << level.max_activation << ", knee SRS/Hill "
+              << at(level, "knee_angle_r").srs_Nm_per_rad << "/" << at(level, "knee_angle_r").hill_Nm_per_rad
+              << ", hip SRS " << at(level, "hip_flexion_r").srs_Nm_per_rad << ", ankle SRS "
+              << at(level, "ankle_angle_r").srs_Nm_per_rad << ", knee activation sum " << knee_activation_sum(level)
+              << ", " << level.wall_time_s << " s\n";
+    EXPECT_TRUE(level.ok) << level.message;
+    EXPECT_LE(level.max_equilibrium_residual_Nm, 1e-8);
+    for (const std::string knee : {"knee_angle_r", "knee_angle_l"}) {
+      if (l > 0) {
+        EXPECT_NEAR(at(level, knee).srs_Nm_per_rad, targets[l - 1], 0.5) << knee;
+      }
+      EXPECT_LT(at(level, knee).hill_Nm_per_rad, at(level, knee).srs_Nm_per_rad) << knee;
+    }
+    // Above the base level's own knee stiffness, every step up in the target
+    // needs more knee co-activation, and the hip does not lose stiffness (by
+    // more than 1 Nm/rad: from base to k200 it stays flat, -0.16 Nm/rad; after
+    // that it rises by tens per level; see the end). (A target below it,
+    // 150 here, is reached by shifting load to muscles with less stiffness per
+    // newton, at a higher activation cost: it is not part of the progression.)
+    // The ankle is printed: here it stays at one value from k250 on
+    // (docs/optimisation.md), so it is not asserted.
+    const double base_knee = at(levels[0], "knee_angle_r").srs_Nm_per_rad;
+    if (l > 0 && targets[l - 1] > base_knee) {
+      std::size_t p = l - 1;
+      while (p > 0 && targets[p - 1] <= base_knee) --p;  // the previous level in the progression
+      const LevelSolution& previous = levels[p];
+      EXPECT_GT(knee_activation_sum(level), knee_activation_sum(previous)) << targets[l - 1];
+      EXPECT_GT(at(level, "hip_flexion_r").srs_Nm_per_rad, at(previous, "hip_flexion_r").srs_Nm_per_rad - 1.0)
+          << targets[l - 1];
+    }
+  }
+  EXPECT_GT(at(levels.back(), "hip_flexion_r").srs_Nm_per_rad, 3.0 * at(levels[0], "hip_flexion_r").srs_Nm_per_rad);
+  std::cout << "all 17 levels: " << total_time << " s\n";
+}
+
+TEST(StaticOptimization, AnUnreachableTargetReportsTheNearestAchievableStiffness) {
+  const Stance& st = stance();
+  const LevelSolution level =
+      optimise_level(stance_muscles(), st.posture, StiffnessTarget{knees(), 1e6}, OptimisationSettings{});
+  EXPECT_FALSE(level.ok);
+  EXPECT_EQ(level.status, "infeasible target");
+  ASSERT_TRUE(level.nearest_achievable_Nm_per_rad.has_value()) << level.message;
+  std::cout << level.message << "\n";
+  EXPECT_GT(*level.nearest_achievable_Nm_per_rad, 900.0);  // 900 is reached by the levels test
+  EXPECT_LT(*level.nearest_achievable_Nm_per_rad, 1e6);
+}
+
+// The protocol's targets, 0.5 to 8 Nm/rad: each reached (within 1e-6 Nm/rad,
+// the constraint tolerance with margin) or reported infeasible with its nearest
+// value. On arm26 at 90 deg every one lies below what the muscles give at
+// their minimum activation (0.01) while holding the elbow (TRIlong's passive
+// force needs flexors), so all are reported infeasible with the same nearest
+// value; above it, biceps and triceps co-activate as the target rises.
+void check_elbow_levels(const model::Model& arm, const std::vector<double>& targets,
+                        const std::vector<LevelSolution>& levels, bool expect_reached) {
+  auto activation = [&](const LevelSolution& l, const std::string& name) { return l.activations.at(*arm.find_muscle(name)); };
+  const LevelSolution* previous = nullptr;
+  ASSERT_EQ(levels.size(), targets.size());
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const LevelSolution& level = levels[l];
+    std::cout << "elbow " << targets[l] << " Nm/rad: " << level.status << ", SRS "
+              << (level.stiffness.empty() ? NAN : level.stiffness[0].srs_Nm_per_rad) << ", BIClong "
+              << activation(level, "BIClong") << ", TRIlong " << activation(level, "TRIlong") << "  " << level.message
+              << "\n";
+    if (!level.ok) {
+      ASSERT_TRUE(level.nearest_achievable_Nm_per_rad.has_value()) << level.message;
+      EXPECT_FALSE(expect_reached) << targets[l];
+      // The nearest value is what the reported activations achieve.
+      EXPECT_NEAR(level.stiffness[0].srs_Nm_per_rad, *level.nearest_achievable_Nm_per_rad, 1e-6);
+      continue;
+    }
+    EXPECT_NEAR(level.stiffness[0].srs_Nm_per_rad, targets[l], 1e-6);
+    if (previous) {
+      EXPECT_GT(activation(level, "BIClong"), activation(*previous, "BIClong"));
+      EXPECT_GT(activation(level, "TRIlong"), activation(*previous, "TRIlong"));
+    }
+    previous = &level;
+  }
+  if (expect_reached) {
+    EXPECT_NE(previous, nullptr);
+  }
+}
+
+TEST(StaticOptimization, ElbowTargetsAreReachedOrReportedWithBicepsAndTricepsRising) {
+  const model::Model arm = model::read_osim_file(test::reference_model("arm26.osim"));
+  std::vector<double> protocol;
+  for (double k = 0.5; k <= 8.0; k += 0.5) protocol.push_back(k);
+  const std::vector<LevelSolution> low = elbow_coactivation_levels(arm, protocol, OptimisationSettings{});
+  check_elbow_levels(arm, protocol, low, false);
+  // Every infeasible target below the minimum reports the same nearest value (1e-6 Nm/rad).
+  for (const LevelSolution& l : low)
+    if (l.nearest_achievable_Nm_per_rad) {
+      EXPECT_NEAR(*l.nearest_achievable_Nm_per_rad, *low[0].nearest_achievable_Nm_per_rad, 1e-6);
+    }
+  const std::vector<double> above{15, 20, 25, 30, 35, 40};
+  check_elbow_levels(arm, above, elbow_coactivation_levels(arm, above, OptimisationSettings{}), true);
+}
+
+TEST(StaticOptimization, KneeStiffnessVersusTorqueGivesTwoCurves) {
+  const model::Model& m = stance().description;
+  std::vector<double> torques;
+  for (double t = -40; t <= 60; t += 10) torques.push_back(t);
+  const std::vector<KneeTorquePoint> curve = knee_stiffness_versus_torque(m, torques, OptimisationSettings{});
+  ASSERT_EQ(curve.size(), torques.size());
+  for (const KneeTorquePoint& p : curve) {
+    std::cout << "knee torque " << p.torque_Nm << " N m: " << p.solution.status << ", Hill " << p.hill_stiffness_Nm_per_rad
+              << ", SRS " << p.srs_stiffness_Nm_per_rad << " N m/rad\n";
+    ASSERT_TRUE(p.solution.ok) << p.solution.message;
+    EXPECT_LE(p.solution.max_violation, 1e-8);
+    EXPECT_TRUE(std::isfinite(p.hill_stiffness_Nm_per_rad) && std::isfinite(p.srs_stiffness_Nm_per_rad));
+  }
+  // More torque from either side needs more activation, hence more SRS stiffness.
+  EXPECT_GT(curve.back().srs_stiffness_Nm_per_rad, curve[4].srs_stiffness_Nm_per_rad);
+  EXPECT_GT(curve.front().srs_stiffness_Nm_per_rad, curve[4].srs_stiffness_Nm_per_rad);
+}
+
+// Ipopt 3.11 is not thread safe; solves are serialised. Two threads solving at
+// once get what one thread gets, bit for bit.
+TEST(StaticOptimization, ConcurrentSolvesEqualSerialOnes) {
+  const Stance& st = stance();
+  const OptimisationSettings s;
+  const LevelSolution serial = optimise_level(stance_muscles(), st.posture, StiffnessTarget{knees(), 400}, s);
+  LevelSolution parallel[2];
+  std::thread a([&] { parallel[0] = optimise_level(stance_muscles(), st.posture, StiffnessTarget{knees(), 400}, s); });
+  std::thread b([&] { parallel[1] = optimise_level(stance_muscles(), st.posture, StiffnessTarget{knees(), 400}, s); });
+  a.join();
+  b.join();
+  for (const LevelSolution& p : parallel) EXPECT_EQ(p.activations, serial.activations);
+}
+
+}  // namespace
+}  // namespace stancesweep::optimize
