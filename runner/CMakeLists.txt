@@ -9,7 +9,7 @@ target_link_libraries(ss_spec PUBLIC ss_model stancesweep_flags tomlplusplus::to
 
 # The physics behind runner/physics.h: the dry stand-in and the real one.
 add_library(ss_physics STATIC dry_physics.cpp stance_physics.cpp)
-target_link_libraries(ss_physics PUBLIC ss_spec PRIVATE fmt::fmt)
+target_link_libraries(ss_physics PUBLIC ss_spec PRIVATE ss_optimize ss_simulate ss_rig ss_model stancesweep_simbody fmt::fmt)
 
 # Execution of a sweep on oneTBB (flow graph, one writer thread), resumption and progress.
 add_library(ss_execute STATIC execute/study_definition.cpp execute/work.cpp execute/result_writer.cpp execute/progress.cpp

@@ -1,13 +1,305 @@
-// Placeholder until the real physics (core/ behind runner/physics.h) is built
-// in; the lead replaces this file. `--dry-physics` runs the runner without it.
+// The real physics behind runner/physics.h: the imported model on the stance
+// rig, the standing equilibrium, the static optimisation of each level
+// (core/optimize) and the perturbation simulation of each task (core/simulate).
+// docs/running.md ("The stance physics") says what is built once, per level
+// and per task.
+#include <chrono>
+#include <cmath>
 #include <stdexcept>
 
-#include "runner/physics.h"
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "core/model/osim_reader.h"
+#include "core/rig/posture.h"
+#include "core/stiffness/quasi_static_muscle.h"
+#include "runner/spec/model_consistency.h"
+#include "runner/stance_physics_internal.h"
 
 namespace stancesweep::runner {
 
-std::unique_ptr<Physics> make_stance_physics(const spec::SweepSpec&, const plan::Plan&) {
-  throw std::runtime_error("the stance physics (static optimisation and simulation) is not built in yet");
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+std::size_t index_of(spec::MuscleModel m) { return m == spec::MuscleModel::Hill ? 0 : 1; }
+
+stiffness::TendonMode tendon_mode(spec::TendonMode t) {
+  return t == spec::TendonMode::Compliant ? stiffness::TendonMode::Compliant : stiffness::TendonMode::Rigid;
+}
+
+stiffness::MuscleStiffness stiffness_estimate(spec::StiffnessEstimate s) {
+  return s == spec::StiffnessEstimate::Srs ? stiffness::MuscleStiffness::Srs : stiffness::MuscleStiffness::Hill;
+}
+
+bool plan_uses(const plan::Plan& plan, spec::MuscleModel m) {
+  for (const plan::Config& c : plan.configs)
+    if (c.muscle_model == m) return true;
+  return false;
+}
+
+std::vector<int> coordinates_named(const model::Model& model, const std::vector<std::string>& names, const std::string& what) {
+  std::vector<int> out;
+  for (const std::string& n : names) {
+    std::optional<int> c = model.find_coordinate(n);
+    if (!c) throw InputError({model.source_file, 0, n}, fmt::format("the stance physics needs this {} coordinate", what));
+    out.push_back(*c);
+  }
+  return out;
+}
+
+simulate::StanceModelSettings stance_settings(const spec::SweepSpec& spec, const model::Model& model,
+                                              spec::MuscleModel muscle_model, const std::vector<double>& posture) {
+  simulate::StanceModelSettings s;
+  s.rig = spec.rig;
+  s.anatomy = rig::Anatomy{};  // gait2354's names; the specification has no anatomy section
+  s.muscles.kind = muscle_model == spec::MuscleModel::Hill ? musculature::MuscleKind::Hill : musculature::MuscleKind::Srs;
+  s.muscles.compliant_tendon = spec.muscles.tendon == spec::TendonMode::Compliant;
+  s.muscles.activation_dynamics = spec.muscles.activation_dynamics;
+  s.perturbation_duration_s = spec.perturbation.duration_s;
+  s.posture = posture;
+  s.locked_coordinates = model::coordinates_no_muscle_spans(model);
+  return s;
+}
+
+optimize::OptimisationSettings optimisation_settings_of(const spec::SweepSpec& spec) {
+  optimize::OptimisationSettings s;
+  s.tendon = tendon_mode(spec.muscles.tendon);
+  s.estimate = stiffness_estimate(spec.coactivation.stiffness_estimate);
+  s.srs_gamma = spec.muscles.srs_gamma;
+  s.exponent = spec.coactivation.activation_exponent;
+  s.min_activation = spec.coactivation.min_activation;
+  s.reserve_actuators = spec.coactivation.reserve_actuators;
+  s.reserve_penalty = spec.coactivation.reserve_penalty;
+  s.solver.tolerance = spec.coactivation.tolerance;
+  s.solver.max_iterations = spec.coactivation.max_iterations;
+  // constraint_tolerance keeps its default (1e-10 N m): the specification has no key for it.
+  return s;
+}
+
+simulate::IntegrationSettings integration_settings_of(const spec::SweepSpec& spec) {
+  simulate::IntegrationSettings s;
+  s.integrator = spec.simulation.integrator;
+  s.accuracy = spec.simulation.accuracy;
+  s.max_step_s = spec.simulation.max_step_s;
+  s.t_end_s = spec.simulation.t_end_s;
+  s.output_rate_Hz = spec.simulation.output_rate_Hz;
+  s.wall_clock_limit_s = spec.simulation.wall_clock_limit_s;
+  s.record_trajectory = spec.output.trajectories;
+  s.record_muscle_forces = spec.output.trajectories && spec.output.muscle_forces;
+  return s;
+}
+
+const std::vector<std::string>& target_joint_coordinates(const rig::Anatomy& a, const std::string& joint) {
+  if (joint == "knee") return a.knee_coordinates;
+  if (joint == "hip") return a.hip_flexion;
+  if (joint == "ankle") return a.ankle_flexion;
+  throw std::invalid_argument("unknown target joint " + joint);
+}
+
+// The mean over the coordinates of one joint (both legs); NaN where any is undefined.
+struct JointMeans {
+  double srs = 0.0, hill = 0.0;
+};
+JointMeans joint_means(const std::vector<optimize::AchievedStiffness>& achieved, const std::vector<int>& coordinates) {
+  JointMeans out;
+  int found = 0;
+  for (const optimize::AchievedStiffness& a : achieved)
+    for (int c : coordinates)
+      if (a.coordinate == c) {
+        out.srs += a.srs_Nm_per_rad;
+        out.hill += a.hill_Nm_per_rad;
+        ++found;
+      }
+  if (found == 0) return {std::nan(""), std::nan("")};
+  out.srs /= found;
+  out.hill /= found;
+  return out;
+}
+
+}  // namespace
+
+StancePhysics::StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan)
+    : muscles_(spec.muscles),
+      keep_trajectories_(spec.output.trajectories),
+      optimisation_(optimisation_settings_of(spec)),
+      integration_(integration_settings_of(spec)) {
+  if (spec.model.optimise_posture)
+    throw InputError({spec.source_file, 0, "model.optimise_posture"},
+                     "the posture optimisation of method.md 2.2 is not available yet; set it to false (the standing "
+                     "equilibrium of model.solve_equilibrium places the model)");
+  const model::Model model = model::read_osim_file(spec.model.resolved_file);
+  spec::check_spec_against_model(spec, model);
+  const std::vector<double> nominal = rig::initial_posture(model, spec.model.posture, spec.model.posture_overrides);
+
+  for (spec::MuscleModel m : spec::kMuscleModels)
+    if (plan_uses(plan, m)) models_[index_of(m)] = std::make_unique<simulate::StanceModel>(model, stance_settings(spec, model, m, nominal));
+  if (!models_[0] && !models_[1])  // a plan without configurations still has a layout
+    models_[0] = std::make_unique<simulate::StanceModel>(model, stance_settings(spec, model, spec::MuscleModel::Hill, nominal));
+  reference_ = models_[0] ? models_[0].get() : models_[1].get();
+
+  if (spec.model.solve_equilibrium) {
+    equilibrium_ = optimize::solve_standing_equilibrium(*reference_, nominal);
+    if (!equilibrium_.converged)
+      throw InputError({spec.source_file, 0, "model.posture"},
+                       fmt::format("the model cannot stand on the platform in this posture: {}", equilibrium_.message));
+  } else {
+    equilibrium_.converged = true;
+    equilibrium_.message = "not solved ([model] solve_equilibrium = false)";
+    equilibrium_.q = nominal;
+  }
+
+  const model::Model& stance = reference_->system().model();
+  const rig::Anatomy& anatomy = reference_->settings().anatomy;
+  target_coordinates_ = coordinates_named(stance, target_joint_coordinates(anatomy, spec.coactivation.target_joint), "target joint");
+  joint_coordinates_ = {coordinates_named(stance, anatomy.hip_flexion, "hip flexion"),
+                        coordinates_named(stance, anatomy.knee_coordinates, "knee"),
+                        coordinates_named(stance, anatomy.ankle_flexion, "ankle flexion")};
+  posture_ = optimize::stance_posture(*reference_, equilibrium_.q);
+  layout_ = simulate::trajectory_layout(*reference_, integration_, -spec.perturbation.duration_s);
+}
+
+const simulate::StanceModel* StancePhysics::stance_model(spec::MuscleModel muscle_model) const {
+  return models_[index_of(muscle_model)].get();
+}
+
+const simulate::StanceModel& StancePhysics::required_model(spec::MuscleModel muscle_model) const {
+  const simulate::StanceModel* m = stance_model(muscle_model);
+  if (!m) throw std::invalid_argument(fmt::format("the plan has no {} configuration: its stance model was not built", spec::to_string(muscle_model)));
+  return *m;
+}
+
+LevelOutcome StancePhysics::optimise(const plan::Level& level) const {
+  const auto start = Clock::now();
+  LevelOutcome out;
+  try {
+    std::optional<optimize::StiffnessTarget> target;
+    if (!level.is_base) {
+      if (!(std::isfinite(level.target_Nm_per_rad) && level.target_Nm_per_rad > 0))
+        throw std::invalid_argument(fmt::format("level {}: the target stiffness must be a positive number of Nm/rad, found {}",
+                                                level.level_id, level.target_Nm_per_rad));
+      target = optimize::StiffnessTarget{target_coordinates_, level.target_Nm_per_rad};
+    }
+    out = level_outcome(optimize::optimise_level(reference_->system().model(), posture_, target, optimisation_));
+  } catch (const std::exception& e) {
+    out = LevelOutcome{};
+    out.status = "exception";
+    out.error = e.what();
+  } catch (...) {
+    out = LevelOutcome{};
+    out.status = "exception";
+    out.error = "unknown exception in the static optimisation";
+  }
+  out.wall_time_s = seconds_since(start);
+  return out;
+}
+
+LevelOutcome StancePhysics::level_outcome(const optimize::LevelSolution& sol) const {
+  LevelOutcome out;
+  // physics.h: ok means converged, possibly to the nearest feasible stiffness
+  // (status "infeasible target"; the achieved stiffness is the nearest value).
+  const bool nearest = !sol.ok && sol.nearest_achievable_Nm_per_rad.has_value();
+  out.ok = (sol.ok || nearest) && sol.activations.size() == posture_.path_length_m.size();
+  out.status = sol.status;
+  if (!out.ok) {
+    out.error = !sol.message.empty() ? sol.message : fmt::format("optimisation failed ({})", sol.status);
+    if (sol.activations.size() != posture_.path_length_m.size() && sol.message.empty())
+      out.error = fmt::format("optimisation gave {} activations for {} muscles ({})", sol.activations.size(),
+                              posture_.path_length_m.size(), sol.status);
+  }
+  out.iterations = sol.iterations;
+  out.objective = sol.objective;
+  out.max_constraint_violation = sol.max_violation;
+  out.max_activation = sol.max_activation;
+  const JointMeans hip = joint_means(sol.stiffness, joint_coordinates_[0]);
+  const JointMeans knee = joint_means(sol.stiffness, joint_coordinates_[1]);
+  const JointMeans ankle = joint_means(sol.stiffness, joint_coordinates_[2]);
+  out.hip_stiffness_srs = hip.srs;
+  out.knee_stiffness_srs = knee.srs;
+  out.ankle_stiffness_srs = ankle.srs;
+  out.hip_stiffness_hill = hip.hill;
+  out.knee_stiffness_hill = knee.hill;
+  out.ankle_stiffness_hill = ankle.hill;
+  out.activations = sol.activations;
+  out.muscle_forces_N = sol.forces_N;
+  return out;
+}
+
+simulate::InitialConditions StancePhysics::initial_conditions(spec::MuscleModel muscle_model,
+                                                              const std::vector<double>& activations) const {
+  const simulate::StanceModel& m = required_model(muscle_model);
+  const std::size_t muscles = std::size_t(m.muscles().muscle_count());
+  if (activations.size() != muscles)
+    throw std::invalid_argument(fmt::format("the level has {} activations for {} muscles", activations.size(), muscles));
+  for (std::size_t i = 0; i < muscles; ++i)
+    if (!(activations[i] >= 0.0 && activations[i] <= 1.0))
+      throw std::invalid_argument(fmt::format("activation {} of muscle {} is not in [0, 1]", activations[i],
+                                              m.system().model().muscles[i].name));
+  if (muscle_model == spec::MuscleModel::Hill || muscles_.tendon == spec::TendonMode::Compliant)
+    // Hill: fibre-tendon equilibrium (compliant) or nothing to set (rigid). SRS:
+    // springs carrying the compliant Hill force, the optimiser's default tendon mode.
+    return simulate::initial_conditions(m, equilibrium_.q, activations, muscles_.srs_gamma, muscles_.srs_dissipation);
+  // SRS with a rigid-tendon optimisation: simulate::initial_conditions takes the
+  // compliant Hill force; the optimiser (and the rigid Hill model) used the rigid
+  // one. Springs carry the latter, so both muscle models start with the forces
+  // of the level (method.md 5: the same activation set and the same forces).
+  const multibody::ModelSystem& ms = m.system();
+  simulate::InitialConditions ic{equilibrium_.q, activations, {}, {}};
+  SimTK::State s = ms.default_state();
+  for (std::size_t c = 0; c < equilibrium_.q.size(); ++c) ms.set_q(s, int(c), equilibrium_.q[c]);
+  ms.system().realize(s, SimTK::Stage::Position);
+  for (std::size_t i = 0; i < muscles; ++i) {
+    const model::Muscle& muscle = ms.model().muscles[i];
+    const double length = m.muscles().paths()[i].length(s);
+    const stiffness::QuasiStaticState hill =
+        stiffness::quasi_static_state(muscle.thelen, activations[i], length, stiffness::TendonMode::Rigid);
+    ic.srs_springs.push_back(muscle::srs_spring_from_hill(muscle.thelen, hill.state, length, muscles_.srs_gamma, muscles_.srs_dissipation));
+  }
+  return ic;
+}
+
+SimTK::State StancePhysics::initial_state(spec::MuscleModel muscle_model, const std::vector<double>& activations,
+                                          double displacement_m) const {
+  if (!std::isfinite(displacement_m))
+    throw std::invalid_argument(fmt::format("the displacement must be a finite number of metres, found {}", displacement_m));
+  return simulate::initial_state(required_model(muscle_model), initial_conditions(muscle_model, activations), displacement_m);
+}
+
+TaskOutcome StancePhysics::simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
+                                    const std::atomic<bool>& cancel) const {
+  const auto start = Clock::now();
+  TaskOutcome out;
+  try {
+    if (!level.ok) throw std::invalid_argument(fmt::format("the level failed ({}): {}", level.status, level.error));
+    const simulate::StanceModel& m = required_model(config.muscle_model);
+    const SimTK::State initial = initial_state(config.muscle_model, level.activations, displacement_m);
+    simulate::PerturbationOutcome p = simulate::simulate_perturbation(m, initial, integration_, cancel);
+    out.ok = p.ok;
+    out.error = std::move(p.error);
+    out.fell = p.fell;
+    out.time_to_fall_s = p.time_to_fall_s;
+    out.stability_index = p.stability_index;
+    out.integrator_steps = p.steps;
+    if (out.ok && !(std::isfinite(out.time_to_fall_s) && std::isfinite(out.stability_index))) {
+      out.ok = false;
+      out.error = fmt::format("non-finite outcome: time to fall {} s, stability index {}", out.time_to_fall_s, out.stability_index);
+    }
+    if (keep_trajectories_) out.trajectory = std::move(p.trajectory);
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.error = e.what();
+  } catch (...) {
+    out.ok = false;
+    out.error = "unknown exception in the simulation";
+  }
+  out.wall_time_s = seconds_since(start);
+  return out;
+}
+
+std::unique_ptr<Physics> make_stance_physics(const spec::SweepSpec& spec, const plan::Plan& plan) {
+  return std::make_unique<StancePhysics>(spec, plan);
 }
 
 }  // namespace stancesweep::runner

@@ -11,6 +11,9 @@ ss_add_test(test_execute_stored_study SOURCES stored_study_test.cpp LIBS ss_exec
 ss_add_test(test_execute_executor SOURCES executor_test.cpp LIBS ss_execute ss_physics ss_execute_test_fixture LABELS concurrency)
 ss_add_test(test_execute_determinism SOURCES executor_concurrency_test.cpp LIBS ss_execute ss_physics ss_execute_test_fixture
             LABELS concurrency)
+# The real physics (runner/stance_physics.cpp) on the quick example's gait2354 model.
+ss_add_test(test_execute_stance_physics SOURCES stance_physics_test.cpp
+            LIBS ss_physics ss_optimize ss_simulate ss_model stancesweep_simbody)
 ss_add_test(test_execute_run_cli SOURCES run_cli_test.cpp LIBS ss_execute_test_fixture nlohmann_json::nlohmann_json)
 ss_add_test(test_execute_cli_determinism SOURCES cli_determinism_test.cpp LIBS ss_execute_test_fixture fmt::fmt LABELS concurrency)
 

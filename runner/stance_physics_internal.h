@@ -1,0 +1,73 @@
+#pragma once
+// The real physics behind runner/physics.h (make_stance_physics), declared here
+// so that tests can look at what it builds: the stance models, the standing
+// equilibrium, the static posture and a task's initial state.
+//
+// Built once (constructor): the model, one StanceModel per muscle model of the
+// plan, the standing equilibrium and the optimiser's StaticPosture at it.
+// Immutable afterwards; optimise() and simulate() may run on many threads at
+// once, each simulation with its own SimTK::State.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/common/simbody.h"
+#include "core/optimize/standing_equilibrium.h"
+#include "core/optimize/static_optimization.h"
+#include "core/simulate/perturbation.h"
+#include "core/simulate/stance_model.h"
+#include "runner/physics.h"
+
+namespace stancesweep::runner {
+
+class StancePhysics final : public Physics {
+ public:
+  StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan);
+
+  const simulate::TrajectoryLayout& layout() const override { return layout_; }
+  LevelOutcome optimise(const plan::Level& level) const override;
+  TaskOutcome simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
+                       const std::atomic<bool>& cancel) const override;
+
+  // The stance model of a muscle model; nullptr when the plan does not use it.
+  const simulate::StanceModel* stance_model(spec::MuscleModel muscle_model) const;
+  // The model the equilibrium, the posture and the layout come from: hill's when
+  // the plan uses it, otherwise srs's (neither depends on the muscles).
+  const simulate::StanceModel& reference_model() const { return *reference_; }
+  // The solved standing equilibrium (converged = true and q = the posture when
+  // [model] solve_equilibrium is false).
+  const optimize::StandingEquilibrium& equilibrium() const { return equilibrium_; }
+  // Model coordinates (rad or m) of the optimisation and of every initial state.
+  const std::vector<double>& posture_q() const { return equilibrium_.q; }
+  const optimize::StaticPosture& static_posture() const { return posture_; }
+  const optimize::OptimisationSettings& optimisation_settings() const { return optimisation_; }
+  const simulate::IntegrationSettings& integration_settings() const { return integration_; }
+
+  // A task's initial conditions and state. Hill: fibres in equilibrium at the
+  // posture; SRS: springs carrying the Hill force of the optimiser's tendon mode.
+  // Throw on bad input (simulate() turns that into a failed outcome).
+  simulate::InitialConditions initial_conditions(spec::MuscleModel muscle_model, const std::vector<double>& activations) const;
+  SimTK::State initial_state(spec::MuscleModel muscle_model, const std::vector<double>& activations,
+                             double displacement_m) const;
+
+  // An optimiser's solution as the runner sees it (optimise() without Ipopt):
+  // ok also for an infeasible target solved to its nearest achievable value.
+  LevelOutcome level_outcome(const optimize::LevelSolution& solution) const;
+
+ private:
+  const simulate::StanceModel& required_model(spec::MuscleModel muscle_model) const;
+
+  spec::MusclesSection muscles_;
+  bool keep_trajectories_ = true;
+  std::array<std::unique_ptr<simulate::StanceModel>, 2> models_;  // indexed by spec::MuscleModel
+  const simulate::StanceModel* reference_ = nullptr;
+  optimize::StandingEquilibrium equilibrium_;
+  optimize::StaticPosture posture_;
+  optimize::OptimisationSettings optimisation_;
+  std::vector<int> target_coordinates_;             // the target joint's coordinates, both legs
+  std::array<std::vector<int>, 3> joint_coordinates_;  // hip, knee, ankle flexion: the reported stiffness
+  simulate::IntegrationSettings integration_;
+  simulate::TrajectoryLayout layout_;
+};
+
+}  // namespace stancesweep::runner
