@@ -10,3 +10,8 @@ add_executable(scheduler_bench scheduler_bench.cpp)
 target_link_libraries(scheduler_bench PRIVATE ss_execute ss_physics benchmark::benchmark fmt::fmt spdlog::spdlog)
 target_compile_definitions(scheduler_bench PRIVATE STANCESWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Wall time, steps and microseconds per realization of one perturbation simulation, Hill / SRS /
+# no muscles (docs/performance.md, "Simulation speed"): build/tools/bench/simulation_bench
+add_executable(simulation_bench simulation_bench.cpp)
+target_link_libraries(simulation_bench PRIVATE ss_optimize ss_simulate fmt::fmt)
+target_compile_definitions(simulation_bench PRIVATE STANCESWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
