@@ -14,6 +14,9 @@ ss_add_test(test_execute_determinism SOURCES executor_concurrency_test.cpp LIBS 
 # The real physics (runner/stance_physics.cpp) on the quick example's gait2354 model.
 ss_add_test(test_execute_stance_physics SOURCES stance_physics_test.cpp
             LIBS ss_physics ss_optimize ss_simulate ss_model stancesweep_simbody)
+# Issue 5's outcome checks: equilibrium at t = -0.25, SRS stands at D = 0, side of the fall at +-0.5 m.
+ss_add_test(test_execute_stance_outcomes SOURCES stance_outcomes_test.cpp
+            LIBS ss_physics ss_optimize ss_simulate ss_model stancesweep_simbody)
 ss_add_test(test_execute_run_cli SOURCES run_cli_test.cpp LIBS ss_execute_test_fixture nlohmann_json::nlohmann_json)
 ss_add_test(test_execute_cli_determinism SOURCES cli_determinism_test.cpp LIBS ss_execute_test_fixture fmt::fmt LABELS concurrency)
 
