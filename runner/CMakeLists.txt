@@ -25,8 +25,8 @@ target_link_libraries(ss_cli PUBLIC ss_execute ss_physics)
 target_link_libraries(ss_cli PUBLIC ss_spec ss_path)
 target_sources(ss_cli PRIVATE cli/stiffness.cpp)
 target_link_libraries(ss_cli PUBLIC ss_stiffness)
-target_sources(ss_cli PRIVATE cli/report.cpp)
-target_link_libraries(ss_cli PUBLIC ss_report ss_rig)
+target_sources(ss_cli PRIVATE cli/report.cpp cli/protocol.cpp)
+target_link_libraries(ss_cli PUBLIC ss_report ss_rig ss_optimize)
 target_link_libraries(ss_cli PUBLIC ss_model stancesweep_flags CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE stancesweep_simbody PkgConfig::IPOPT TBB::tbb stancesweep_hdf5)
 

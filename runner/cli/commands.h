@@ -12,6 +12,7 @@ void add_model_info_command(CLI::App& app, Action& action);
 void add_status_command(CLI::App& app, Action& action);
 void add_query_command(CLI::App& app, Action& action);
 void add_report_command(CLI::App& app, Action& action);
+void add_protocol_command(CLI::App& app, Action& action);
 void add_stiffness_command(CLI::App& app, Action& action);
 void add_validate_command(CLI::App& app, Action& action);
 // runner/cli/run.cpp

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   cli::add_status_command(app, action);
   cli::add_query_command(app, action);
   cli::add_report_command(app, action);
+  cli::add_protocol_command(app, action);
   cli::add_stiffness_command(app, action);
   cli::add_validate_command(app, action);
   cli::add_run_command(app, action);
