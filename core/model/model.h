@@ -133,7 +133,7 @@ struct GeometryPath {
 };
 
 // ---------------------------------------------------------------- muscles
-// Thelen2003Muscle properties; defaults are OpenSim 4's (docs/opensim-defaults.md).
+// Thelen2003Muscle properties; defaults are OpenSim 4's (docs/model-import.md).
 struct ThelenParameters {
   double max_isometric_force = 1000.0;
   double optimal_fiber_length = 0.1;

@@ -70,7 +70,7 @@ StaticProblem problem_with_knee_target(double target, const OptimisationSettings
   return p;
 }
 
-TEST(StaticOptimization, TheStancePostureHasSeventeenBalancedCoordinatesWithMtpLocked) {
+TEST(StaticOptimization, TheStancePostureHasFifteenBalancedCoordinatesWithMtpLocked) {
   const Stance& st = stance();
   ASSERT_TRUE(st.equilibrium.converged) << st.equilibrium.message;
   const model::Model& m = stance_muscles();
