@@ -141,7 +141,16 @@ StancePhysics::StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan
   reference_ = models_[0] ? models_[0].get() : models_[1].get();
 
   if (spec.model.solve_equilibrium) {
-    equilibrium_ = optimize::solve_standing_equilibrium(*reference_, nominal);
+    optimize::EquilibriumOptions options;
+    if (spec.model.com_over_bos == "ankle") {
+      // Lean at the ankles until the COM is over the BOS centroid; the subtalar
+      // joints below them keep the feet flat (docs/optimisation.md).
+      const model::Model& stance = reference_->system().model();
+      options.com_over_bos_centroid = true;
+      options.lean_coordinates = coordinates_named(stance, reference_->settings().anatomy.ankle_flexion, "ankle flexion");
+      options.foot_roll_coordinates = optimize::foot_roll_coordinates(stance, options.lean_coordinates);
+    }
+    equilibrium_ = optimize::solve_standing_equilibrium(*reference_, nominal, options);
     if (!equilibrium_.converged)
       throw InputError({spec.source_file, 0, "model.posture"},
                        fmt::format("the model cannot stand on the platform in this posture: {}", equilibrium_.message));

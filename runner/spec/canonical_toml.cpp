@@ -19,7 +19,8 @@ toml::array number_list(const auto& values) {
 }
 
 toml::table model_table(const ModelSection& m) {
-  toml::table t{{"file", m.file}, {"posture", m.posture}, {"solve_equilibrium", m.solve_equilibrium}, {"optimise_posture", m.optimise_posture}};
+  toml::table t{{"file", m.file}, {"posture", m.posture}, {"solve_equilibrium", m.solve_equilibrium},
+                {"com_over_bos", m.com_over_bos}, {"optimise_posture", m.optimise_posture}};
   if (!m.posture_overrides.empty()) {
     toml::table overrides;
     for (const auto& [name, value] : m.posture_overrides) overrides.insert_or_assign(name, value);

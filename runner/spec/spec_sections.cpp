@@ -126,6 +126,7 @@ ModelSection read_model_section(Fields f, const fs::path& spec_folder) {
   // Degrees or metres by the coordinate's motion type, known only once the model is read.
   m.posture_overrides = f.number_table("posture_overrides", any_number("deg or m"));
   m.solve_equilibrium = f.boolean("solve_equilibrium", m.solve_equilibrium);
+  m.com_over_bos = f.choice("com_over_bos", m.com_over_bos, kComOverBos);
   m.optimise_posture = f.boolean("optimise_posture", m.optimise_posture);
   f.finish();
   return m;

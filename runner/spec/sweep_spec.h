@@ -26,6 +26,8 @@ inline constexpr std::array kMuscleModels{MuscleModel::Hill, MuscleModel::Srs};
 inline constexpr std::array kTendonModes{TendonMode::Compliant, TendonMode::Rigid};
 inline constexpr std::array kStiffnessEstimates{StiffnessEstimate::Srs, StiffnessEstimate::Hill};
 inline constexpr std::array<const char*, 2> kPostures{"stance", "model-default"};
+// [model] com_over_bos: how the COM is put over the base of support's centroid.
+inline constexpr std::array<const char*, 2> kComOverBos{"ankle", "none"};
 inline constexpr std::array<const char*, 3> kTargetJoints{"knee", "hip", "ankle"};
 // Exactly the names simulate::integrator_names() accepts, in its order.
 inline constexpr std::array<const char*, 7> kIntegrators{"rk-merson", "rk-feldberg", "rk3", "rk2", "verlet", "semi-explicit-euler2", "cpodes"};
@@ -40,6 +42,10 @@ struct ModelSection {
   // metres for translational ones. Key [model.posture_overrides].
   std::map<std::string, double> posture_overrides;
   bool solve_equilibrium = true;  // solve pelvis height and horizontal position (issue 4)
+  // With solve_equilibrium: "ankle" leans the body at the ankles until the COM is
+  // over the BOS centroid (the ankle angle is solved); "none" keeps the posture's
+  // joint angles. docs/optimisation.md, "Standing posture: COM over the base of support".
+  std::string com_over_bos = "ankle";
   bool optimise_posture = false;  // full posture optimisation of method.md 2.2
 
   bool operator==(const ModelSection&) const = default;

@@ -32,7 +32,14 @@ const Stance& stance() {
     st->settings.posture = rig::initial_posture(st->description, "stance", {});
     st->settings.locked_coordinates = model::coordinates_no_muscle_spans(st->description);
     st->model = std::make_unique<simulate::StanceModel>(st->description, st->settings);
-    st->equilibrium = solve_standing_equilibrium(*st->model, st->settings.posture);
+    // As the product stands it (runner/stance_physics.cpp, [model] com_over_bos =
+    // "ankle"): leaned at the ankles until the COM is over the BOS centroid.
+    EquilibriumOptions options;
+    options.com_over_bos_centroid = true;
+    for (const std::string& ankle : st->settings.anatomy.ankle_flexion)
+      options.lean_coordinates.push_back(*st->description.find_coordinate(ankle));
+    options.foot_roll_coordinates = foot_roll_coordinates(st->description, options.lean_coordinates);
+    st->equilibrium = solve_standing_equilibrium(*st->model, st->settings.posture, options);
     st->posture = stance_posture(*st->model, st->equilibrium.q);
     return st;
   }();
@@ -126,48 +133,6 @@ TEST(StaticOptimization, GradientsMatchCentralDifferencesWithin1e6Relative) {
   EXPECT_GT(checked, 1000);
 }
 
-// Gauss-Newton back onto the equality rows (minimum-norm corrections).
-bool project(const StaticProblem& p, const std::vector<bool>& movable, std::vector<double>& a) {
-  for (int it = 0; it < 30; ++it) {
-    const ProblemEvaluation e = evaluate(p, a);
-    double worst = 0;
-    const std::size_t m = p.rows.size(), n = a.size();
-    std::vector<double> g(m);
-    for (std::size_t j = 0; j < m; ++j) worst = std::max(worst, std::abs(g[j] = e.row_value[j] - p.rows[j].target));
-    if (worst < 1e-11) return true;
-    // a -= J^T (J J^T)^-1 g, with J J^T solved by Gaussian elimination.
-    std::vector<std::vector<double>> A(m, std::vector<double>(m + 1));
-    for (std::size_t r = 0; r < m; ++r) {
-      for (std::size_t c = 0; c < m; ++c) {
-        double dot = 0;
-        for (std::size_t i = 0; i < n; ++i)
-          if (movable[i]) dot += e.row_gradient[r][i] * e.row_gradient[c][i];
-        A[r][c] = dot;
-      }
-      A[r][m] = g[r];
-    }
-    for (std::size_t c = 0; c < m; ++c) {
-      std::size_t piv = c;
-      for (std::size_t r = c + 1; r < m; ++r)
-        if (std::abs(A[r][c]) > std::abs(A[piv][c])) piv = r;
-      std::swap(A[c], A[piv]);
-      if (std::abs(A[c][c]) < 1e-300) return false;
-      for (std::size_t r = 0; r < m; ++r) {
-        if (r == c) continue;
-        const double f = A[r][c] / A[c][c];
-        for (std::size_t k = c; k <= m; ++k) A[r][k] -= f * A[c][k];
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!movable[i]) continue;
-      double step = 0;
-      for (std::size_t r = 0; r < m; ++r) step += e.row_gradient[r][i] * A[r][m] / A[r][r];
-      a[i] -= step;
-    }
-  }
-  return false;
-}
-
 TEST(StaticOptimization, BaseLevelMeetsEveryEquilibriumAndNoFeasiblePerturbationIsBetter) {
   const Stance& st = stance();
   const OptimisationSettings s;
@@ -191,8 +156,19 @@ TEST(StaticOptimization, BaseLevelMeetsEveryEquilibriumAndNoFeasiblePerturbation
   for (int trial = 0; trial < 200 && feasible < 60; ++trial) {
     std::vector<double> a = base.activations;
     const double size = trial % 2 ? 1e-3 : 1e-2;
-    for (std::size_t i = 0; i < a.size(); ++i) a[i] += interior[i] ? size * normal(rng) : size * std::abs(normal(rng));
-    if (!project(p, interior, a)) continue;
+    // Interior muscles move by at most a third of their distance to the bound
+    // (so that the neighbour stays inside), those at the bound only upwards.
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double room = std::min(size, (a[i] - p.muscles[i].lower) / 3.0);
+      a[i] += interior[i] ? room * normal(rng) : size * std::abs(normal(rng));
+    }
+    // Back onto the equilibrium rows (the library's Gauss-Newton projection,
+    // itself checked here by the rows' residual).
+    if (!project_onto_rows(p, a, 1e-11)) continue;
+    const ProblemEvaluation e = evaluate(p, a);
+    bool on_rows = true;
+    for (std::size_t j = 0; j < p.rows.size(); ++j) on_rows = on_rows && std::abs(e.row_value[j] - p.rows[j].target) <= 1e-11;
+    ASSERT_TRUE(on_rows);
     bool inside = true;
     for (std::size_t i = 0; i < a.size(); ++i) inside = inside && a[i] >= p.muscles[i].lower && a[i] <= 1.0;
     if (!inside) continue;
@@ -247,14 +223,15 @@ TEST(StaticOptimization, AllSixteenKneeLevelsConvergeOnTarget) {
       }
       EXPECT_LT(at(level, knee).hill_Nm_per_rad, at(level, knee).srs_Nm_per_rad) << knee;
     }
-    // Above the base level's own knee stiffness, every step up in the target
-    // needs more knee co-activation, and the hip does not lose stiffness (by
-    // more than 1 Nm/rad: from base to k200 it stays flat, -0.16 Nm/rad; after
-    // that it rises by tens per level; see the end). (A target below it,
-    // 150 here, is reached by shifting load to muscles with less stiffness per
-    // newton, at a higher activation cost: it is not part of the progression.)
-    // The ankle is printed: here it stays at one value from k250 on
-    // (docs/optimisation.md), so it is not asserted.
+    // Above the base level's own knee stiffness (114 Nm/rad, below every target
+    // here), every step up in the target needs more knee co-activation, and the
+    // hip does not lose stiffness (by more than 1 Nm/rad: from base to k150 it
+    // stays flat, -0.17 Nm/rad; after that it rises by tens per level; see the
+    // end). A target below the base level's stiffness would be reached by
+    // shifting load to muscles with less stiffness per newton: not part of the
+    // progression, so skipped. The ankle is printed, not asserted: it falls from
+    // 272 to 211 Nm/rad up to k250, rises to 306 by k450 and stays there
+    // (docs/optimisation.md).
     const double base_knee = at(levels[0], "knee_angle_r").srs_Nm_per_rad;
     if (l > 0 && targets[l - 1] > base_knee) {
       std::size_t p = l - 1;

@@ -122,11 +122,13 @@ TEST(BaseConfiguration, SrsStandsAtZeroDisplacementAndHillsOutcomeIsReported) {
   ASSERT_TRUE(hill.ok) << hill.error;
   EXPECT_FALSE(srs.fell) << "the SRS base configuration is expected to stand (issue 5)";
   EXPECT_FALSE(hill.fell);
-  // The muscles' ankle stiffness is a quarter of m g h: as an inverted pendulum
-  // the base configuration is unstable (growth rate about 2.8/s). It stands at
-  // D = 0 because its initial state is an equilibrium to 1e-11 (test above) and
-  // nothing disturbs it: 1e-11 grows by e^(2.8 x 2.25) ~ 500 in the run. A
-  // centimetre of platform movement shows it (printed, docs/validation.md).
+  // The muscles' ankle stiffness is about 0.8 m g h (a quarter before the
+  // standing posture leaned at the ankles to put the COM over the BOS centroid:
+  // the calf muscles now hold the COM 6 cm in front of the ankles): as an inverted
+  // pendulum the base configuration is unstable (growth rate about 1.4/s; 2.8/s
+  // before). It stands at D = 0 because its initial state is an equilibrium to
+  // 1e-10 (test above) and nothing disturbs it: 1e-10 grows by e^(1.4 x 2.25) ~ 23
+  // in the run. A centimetre of platform movement shows it (printed, docs/validation.md).
   std::cout << "ankle stiffness / m g h = " << ankles / toppling << "\n";
   for (const double d : {0.01, -0.01}) {
     const TaskOutcome s = b.physics.simulate(b.config("srs-base"), b.level, d, kNotCancelled);

@@ -103,6 +103,45 @@ TEST(StancePhysics, BuildsOneStanceModelPerMuscleModelOnASolvedStandingEquilibri
             << eq.bos_centroid_m[1] << ")\n";
 }
 
+// [model] com_over_bos = "ankle" (the default) leans the body at the ankles so
+// that the COM is over the BOS centroid (docs/optimisation.md); "none" keeps the
+// posture's joint angles, with the COM 5.7 cm behind the centroid.
+TEST(StancePhysics, TheComStandsOverTheBosCentroidUnlessTurnedOff) {
+  const optimize::StandingEquilibrium& eq = quick().setup.physics->equilibrium();
+  ASSERT_TRUE(eq.converged) << eq.message;
+  EXPECT_LT(std::abs(eq.com_offset_m[0]), 1e-6);
+  EXPECT_GT(eq.lean_rad, 0.0);  // forward
+  ASSERT_EQ(eq.lean_coordinate_changes_rad.size(), 4u);  // ankles, then the subtalar joints below them
+  Study none = make_setup({"model.com_over_bos=none"});
+  const optimize::StandingEquilibrium& as_posed = none.physics->equilibrium();
+  ASSERT_TRUE(as_posed.converged) << as_posed.message;
+  EXPECT_EQ(as_posed.lean_rad, 0.0);
+  EXPECT_LT(as_posed.com_offset_m[0], -0.03);
+  const model::Model& m = none.physics->reference_model().system().model();
+  const int ankle = *m.find_coordinate("ankle_angle_r");
+  EXPECT_NEAR(as_posed.q[ankle] * 180 / M_PI, 9.31, 1e-12);  // method.md 2.2's ankle angle, as given
+  std::cout << "lean " << eq.lean_rad * 180 / M_PI << " deg: ankle " << eq.q[ankle] * 180 / M_PI << " deg; COM - BOS centroid "
+            << eq.com_offset_m[0] << " m (com_over_bos = \"none\": " << as_posed.com_offset_m[0] << " m)\n";
+}
+
+// Unperturbed, the leaned posture stands the whole simulation with either muscle model.
+TEST(StancePhysics, WithoutADisplacementTheModelStandsToTheEnd) {
+  const Quick& q = quick();
+  ASSERT_TRUE(q.base.ok) << q.base.error;
+  for (const char* config : {"hill-base", "srs-base"}) {
+    const TaskOutcome out = q.setup.physics->simulate(q.config(config), q.base, 0.0, kNotCancelled);
+    ASSERT_TRUE(out.ok) << config << ": " << out.error;
+    EXPECT_FALSE(out.fell) << config;
+    EXPECT_EQ(out.time_to_fall_s, 2.0) << config;  // t_end
+    const simulate::Trajectory& t = out.trajectory;
+    double drift = 0.0;
+    for (std::size_t i = 0; i < t.samples; ++i) drift = std::max(drift, std::abs(t.com_m[3 * i] - t.com_m[0]));
+    EXPECT_LT(drift, 1e-3) << config;
+    std::cout << config << " at 0 m: T = " << out.time_to_fall_s << " s, COM x moved at most " << drift << " m, "
+              << out.integrator_steps << " steps\n";
+  }
+}
+
 TEST(StancePhysics, LayoutListsTheModelsCoordinatesAndMusclesInModelOrder) {
   const Quick& q = quick();
   const simulate::TrajectoryLayout& layout = q.setup.physics->layout();
@@ -139,7 +178,8 @@ TEST(StancePhysics, BaseLevelOptimisesOnTheExampleModel) {
             << base.knee_stiffness_hill << " (Hill) Nm/rad\n";
 }
 
-// A knee level close to the base level's 174 Nm/rad (the physics takes any
+// A knee level close to the base level's 114 Nm/rad (174 before the standing
+// posture leaned at the ankles, com_over_bos = "ankle"; the physics takes any
 // level, not only the plan's): while the optimiser's internals were being tuned
 // the quick example's own k300 and k600 ran out of Ipopt iterations, k200 did
 // not (about 9 s).

@@ -35,6 +35,7 @@ TEST(SpecReader, MinimalSpecTakesEveryDefault) {
   EXPECT_EQ(spec.simulation, SimulationSection{});
   EXPECT_EQ(spec.output, OutputSection{});
   EXPECT_EQ(spec.model.posture, "stance");
+  EXPECT_EQ(spec.model.com_over_bos, "ankle");  // the COM over the BOS centroid (method.md 2.2)
   EXPECT_TRUE(spec.coactivation.levels_Nm_per_rad.empty());
   EXPECT_TRUE(spec.coactivation.include_base);
   // The binding defaults of method.md 3.2, 6.
@@ -59,6 +60,7 @@ TEST(SpecReader, FullSpecSetsEveryField) {
   SweepSpec s = read(test::full_spec_text());
   EXPECT_EQ(s.model.posture, "model-default");
   EXPECT_FALSE(s.model.solve_equilibrium);
+  EXPECT_EQ(s.model.com_over_bos, "none");
   EXPECT_TRUE(s.model.optimise_posture);
   EXPECT_EQ(s.model.posture_overrides, (std::map<std::string, double>{{"knee_angle_r", -20.0}, {"pelvis_ty", 0.95}}));
   EXPECT_EQ(s.rig.platform, (PlatformSection{1.5, 0.05}));
@@ -91,6 +93,29 @@ TEST(SpecReader, FullSpecSetsEveryField) {
   EXPECT_EQ(s.perturbation, (PerturbationSection{{-0.1, 0.1}, 0.3, "quintic"}));
   EXPECT_EQ(s.simulation, (SimulationSection{3.0, "cpodes", 1e-7, 0.02, 200.0, 60.0}));
   EXPECT_EQ(s.output, (OutputSection{false, false}));
+}
+
+TEST(SpecReader, ComOverBosTakesAnkleOrNone) {
+  for (const char* value : {"ankle", "none"}) {
+    SweepSpec spec = read(test::minimal_spec_text(), {std::string("model.com_over_bos=") + value});
+    EXPECT_EQ(spec.model.com_over_bos, value);
+    EXPECT_NE(spec.effective_toml.find(std::string("com_over_bos = \"") + value + "\""), std::string::npos) << spec.effective_toml;
+  }
+  // Stating the default changes nothing; the other value is another study.
+  EXPECT_EQ(read(test::minimal_spec_text(), {"model.com_over_bos=ankle"}).sha256, read(test::minimal_spec_text()).sha256);
+  EXPECT_NE(read(test::minimal_spec_text(), {"model.com_over_bos=none"}).sha256, read(test::minimal_spec_text()).sha256);
+}
+
+TEST(SpecReader, AnUnknownComOverBosNamesTheKeyAndTheAllowedValues) {
+  std::string text = test::minimal_spec_text();
+  text.insert(text.find("\n\n[perturbation]"), "\ncom_over_bos = \"hip\"");
+  InputError e = read_error(text);
+  EXPECT_EQ(e.where().key, "model.com_over_bos");
+  EXPECT_EQ(e.where().line, 3);
+  EXPECT_NE(e.problem().find("unknown value \"hip\""), std::string::npos) << e.what();
+  EXPECT_NE(e.problem().find("expected one of: ankle, none"), std::string::npos) << e.what();
+  e = read_error(test::minimal_spec_text(), {"model.com_over_bos=true"});
+  EXPECT_EQ(e.where().key, "model.com_over_bos");
 }
 
 // ------------------------------------------------------------ axes

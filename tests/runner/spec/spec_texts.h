@@ -24,6 +24,7 @@ inline std::string full_spec_text() {
 file = ")" + reference_model_file() + R"("
 posture = "model-default"
 solve_equilibrium = false
+com_over_bos = "none"
 optimise_posture = true
 
 [model.posture_overrides]
