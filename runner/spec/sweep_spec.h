@@ -99,7 +99,7 @@ struct PerturbationSection {
 struct SimulationSection {
   double t_end_s = 2.0;
   std::string integrator = "rk-merson";  // one of kIntegrators
-  double accuracy = 1.0e-9;
+  double accuracy = 1.0e-5;  // the convergence study's loosest passing value (docs/performance.md)
   double max_step_s = 0.01;
   double output_rate_Hz = 100.0;
   double wall_clock_limit_s = 900.0;     // a task running longer fails

@@ -35,7 +35,11 @@ TEST(Examples, ThesisIsTheProtocolOfMethodSections5To7) {
   ASSERT_EQ(spec.perturbation.displacements_m.size(), 21u);
   EXPECT_EQ(spec.perturbation.displacements_m.front(), -0.5);
   EXPECT_EQ(spec.perturbation.displacements_m[11], 0.05);  // exact: the typed decimal's double
-  EXPECT_EQ(spec.simulation, SimulationSection{});          // the method's defaults: RK-Merson, 1e-9, 0.01 s, 2 s
+  // method.md 6: RK-Merson, 1e-9 (the product's default is the convergence
+  // study's 1e-5; the thesis example keeps the method's value), 0.01 s, 2 s.
+  SimulationSection method;
+  method.accuracy = 1e-9;
+  EXPECT_EQ(spec.simulation, method);
   plan::Plan p = plan::make_plan(spec);
   EXPECT_EQ(p.levels.size(), 17u);
   EXPECT_EQ(p.configs.size(), 34u);

@@ -43,7 +43,7 @@ TEST(SpecReader, MinimalSpecTakesEveryDefault) {
   EXPECT_EQ(spec.perturbation.duration_s, 0.25);
   EXPECT_EQ(spec.simulation.t_end_s, 2.0);
   EXPECT_EQ(spec.simulation.integrator, "rk-merson");
-  EXPECT_EQ(spec.simulation.accuracy, 1e-9);
+  EXPECT_EQ(spec.simulation.accuracy, 1e-5);
   EXPECT_EQ(spec.simulation.max_step_s, 0.01);
 }
 
