@@ -15,6 +15,12 @@ target_link_libraries(ss_physics PUBLIC ss_spec PRIVATE ss_optimize ss_simulate 
 add_library(ss_execute STATIC execute/study_definition.cpp execute/work.cpp execute/result_writer.cpp execute/progress.cpp
             execute/executor.cpp execute/tsan_handoff.cpp execute/interrupt.cpp execute/stored_study.cpp execute/simulation_json.cpp)
 target_link_libraries(ss_execute PUBLIC ss_spec ss_results TBB::tbb nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog fmt::fmt)
+# oneTBB 2021.8's flow-graph tasks destroy themselves through a static downcast
+# (detail/_flow_graph_impl.h:368, graph_task finalisation) that UBSan's vptr check
+# reports on every task; the code is TBB's, inlined into executor.cpp only.
+if(STANCESWEEP_SANITIZE MATCHES "undefined")
+  set_source_files_properties(execute/executor.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 
 add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/json_inputs.cpp cli/model_info.cpp cli/validate.cpp)
 target_sources(ss_cli PRIVATE cli/status.cpp cli/query.cpp)
