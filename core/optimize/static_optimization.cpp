@@ -233,8 +233,7 @@ LevelSolution run(const model::Model& model, const StaticPosture& posture, Stati
     }
   }
   if (out.activations.empty()) return out;
-  const ProblemEvaluation e = evaluate(p, out.activations);
-  out.forces_N = e.force_N;
+  out.forces_N = sol.forces_N;  // the forces don't depend on the rows: the same for a range solve
   for (std::size_t i = 0; i < p.muscles.size(); ++i)
     if (p.muscles[i].free) out.max_activation = std::max(out.max_activation, out.activations[i]);
   out.stiffness = achieved(model, posture, out.activations, s);

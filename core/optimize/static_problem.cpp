@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -38,6 +39,10 @@ MuscleAt muscle_at(const StaticProblem& p, const ProblemMuscle& m, double a) {
 
 bool has_stiffness(const ProblemRow& r) { return !r.stiffness_coefficients.empty(); }
 
+bool any_stiffness_row(const StaticProblem& p) {
+  return std::any_of(p.rows.begin(), p.rows.end(), [](const ProblemRow& r) { return has_stiffness(r); });
+}
+
 // d2F_i/da_i^2 and d2K_i/da_i^2 of the free muscles: central differences of
 // the exact slopes over +-1e-4 (one-sided at a bound). The step trades the
 // slopes' solver noise (~1e-9 relative) against truncation; Newton steps need
@@ -46,8 +51,7 @@ struct Curvature {
   std::vector<double> force, stiffness;
 };
 Curvature curvature(const StaticProblem& p, const std::vector<double>& a) {
-  bool need_stiffness = false;
-  for (const ProblemRow& r : p.rows) need_stiffness = need_stiffness || has_stiffness(r);
+  const bool need_stiffness = any_stiffness_row(p);
   Curvature c{std::vector<double>(p.muscles.size(), 0.0), std::vector<double>(p.muscles.size(), 0.0)};
   for (std::size_t i = 0; i < p.muscles.size(); ++i) {
     const ProblemMuscle& m = p.muscles[i];
@@ -293,8 +297,7 @@ ProblemEvaluation evaluate(const StaticProblem& p, const std::vector<double>& a)
   e.force_slope.resize(n);
   e.stiffness_N_per_m.resize(n);
   e.stiffness_slope.resize(n);
-  bool need_stiffness = false;
-  for (const ProblemRow& r : p.rows) need_stiffness = need_stiffness || has_stiffness(r);
+  const bool need_stiffness = any_stiffness_row(p);
   for (std::size_t i = 0; i < n; ++i) {
     const ProblemMuscle& pm = p.muscles[i];
     const MuscleAt m = muscle_at(p, pm, a[i]);
@@ -427,6 +430,7 @@ StaticSolution solve(const StaticProblem& problem, const SolverOptions& options)
   }
   const ProblemEvaluation e = evaluate(problem, out.activations);
   out.failures = e.failures;
+  out.forces_N = e.force_N;
   out.objective = objective(problem, out.activations, nullptr);
   for (std::size_t j = 0; j < problem.rows.size(); ++j) {
     out.row_value.push_back(e.row_value[j] + out.reserves[j]);

@@ -88,6 +88,7 @@ struct StaticSolution {
   std::vector<double> activations;  // every muscle
   std::vector<double> reserves;     // one per row (zero for rows without one)
   std::vector<double> row_value;    // row_j at the solution, reserves included
+  std::vector<double> forces_N;     // every muscle's tendon force at the solution
   double max_violation = 0.0;       // largest |row_j + x_j - target_j| over hard rows
   double wall_time_s = 0.0;
   std::vector<std::string> failures;
