@@ -140,20 +140,19 @@ TEST(BaseConfiguration, SrsStandsAtZeroDisplacementAndHillsOutcomeIsReported) {
   EXPECT_GT(top.height_m, 0.5);
 }
 
-// Where the COM is relative to the BOS at the last sample (the fall instant):
-// negative behind the heels' edge, positive in front of the toes'.
-double com_beyond_bos(const simulate::Trajectory& tr, int max_vertices) {
-  const std::size_t last = tr.samples - 1;
-  const double com_x = tr.com_m[3 * last];
+// The BOS's extent along x at the last sample (the fall instant).
+struct Extent {
   double lo = INFINITY, hi = -INFINITY;
+};
+Extent bos_x_at_end(const simulate::Trajectory& tr, int max_vertices) {
+  const std::size_t last = tr.samples - 1;
+  Extent e;
   for (int v = 0; v < tr.bos_vertices[last]; ++v) {
     const double x = tr.bos_m[(last * std::size_t(max_vertices) + std::size_t(v)) * 2];
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
+    e.lo = std::min(e.lo, x);
+    e.hi = std::max(e.hi, x);
   }
-  if (com_x < lo) return com_x - lo;
-  if (com_x > hi) return com_x - hi;
-  return 0.0;
+  return e;
 }
 
 TEST(BaseConfiguration, HillFallsOnTheExpectedSideAtHalfAMetre) {
@@ -168,16 +167,11 @@ TEST(BaseConfiguration, HillFallsOnTheExpectedSideAtHalfAMetre) {
     // The fall instant is located to 1e-4 s: the COM is on the edge there, so
     // the side is read from the COM against the BOS's middle.
     const simulate::Trajectory& tr = out.trajectory;
-    const std::size_t last = tr.samples - 1;
-    double lo = INFINITY, hi = -INFINITY;
-    for (int v = 0; v < tr.bos_vertices[last]; ++v) {
-      const double x = tr.bos_m[(last * std::size_t(vertices) + std::size_t(v)) * 2];
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-    const double com_x = tr.com_m[3 * last], middle = 0.5 * (lo + hi);
+    const auto [lo, hi] = bos_x_at_end(tr, vertices);
+    const double com_x = tr.com_m[3 * (tr.samples - 1)], middle = 0.5 * (lo + hi);
+    const double beyond = com_x < lo ? com_x - lo : com_x > hi ? com_x - hi : 0.0;
     std::cout << "hill-base D = " << d << " m: falls at T = " << out.time_to_fall_s << " s, COM x " << com_x
-              << " m, BOS x " << lo << " .. " << hi << " m (beyond by " << com_beyond_bos(tr, vertices) << " m)\n";
+              << " m, BOS x " << lo << " .. " << hi << " m (beyond by " << beyond << " m)\n";
     // Forward platform translation: the body lags behind, the COM leaves behind the heels.
     if (d > 0) {
       EXPECT_LT(com_x, middle);
