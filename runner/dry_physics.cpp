@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -16,6 +18,7 @@
 #include "core/model/osim_reader.h"
 #include "runner/physics.h"
 #include "runner/spec/model_consistency.h"
+#include "runner/spec/spec_reader.h"
 
 namespace stancesweep::runner {
 
@@ -132,30 +135,45 @@ int max_samples(const DryTiming& timing) {
   return static_cast<int>(std::floor((timing.perturbation_s + timing.t_end_s) * timing.output_rate_Hz + 1e-9)) + 2;
 }
 
-simulate::TrajectoryLayout dry_layout(const spec::SweepSpec& spec, const DryTiming& timing) {
+// One DryTiming per configuration, by id: each takes its own point of the axes.
+std::map<std::string, DryTiming, std::less<>> timings_of(const spec::SweepSpec& spec, const plan::Plan& plan) {
+  std::map<std::string, DryTiming, std::less<>> timings;
+  for (const plan::Config& c : plan.configs) {
+    spec::SweepSpec point = spec::spec_at(spec, c.axis_values);
+    timings.emplace(c.config_id, DryTiming{point.perturbation.duration_s, point.simulation.t_end_s, point.simulation.output_rate_Hz});
+  }
+  return timings;
+}
+
+simulate::TrajectoryLayout dry_layout(const spec::SweepSpec& spec, const std::map<std::string, DryTiming, std::less<>>& timings) {
   model::Model model = model::read_osim_file(spec.model.resolved_file);
   spec::check_spec_against_model(spec, model);
   simulate::TrajectoryLayout layout;
   for (const auto& c : model.coordinates) layout.coordinate_names.push_back(c.name);
   for (const auto& m : model.muscles) layout.muscle_names.push_back(m.name);
   layout.max_bos_vertices = kBosVertices;
-  layout.max_samples = max_samples(timing);
+  // The longest of the configurations' output grids (a plan without configurations: the specification's).
+  layout.max_samples = max_samples({spec.perturbation.duration_s, spec.simulation.t_end_s, spec.simulation.output_rate_Hz});
+  for (const auto& [id, timing] : timings) layout.max_samples = std::max(layout.max_samples, max_samples(timing));
   layout.muscle_forces = spec.output.muscle_forces;
   return layout;
 }
 
 class DryPhysics final : public Physics {
  public:
-  DryPhysics(const spec::SweepSpec& spec, DrySettings settings)
+  DryPhysics(const spec::SweepSpec& spec, const plan::Plan& plan, DrySettings settings)
       : settings_(std::move(settings)),
-        timing_{spec.perturbation.duration_s, spec.simulation.t_end_s, spec.simulation.output_rate_Hz},
+        timings_(timings_of(spec, plan)),
+        variants_(plan.variants.size()),
         keep_trajectories_(spec.output.trajectories),
-        layout_(dry_layout(spec, timing_)) {}
+        layout_(dry_layout(spec, timings_)) {}
 
+  std::size_t variants_compiled() const override { return variants_; }
   const simulate::TrajectoryLayout& layout() const override { return layout_; }
 
   LevelOutcome optimise(const plan::Level& level) const override {
     auto start = std::chrono::steady_clock::now();
+    count_optimisation();
     spend(settings_.level_cost, nullptr);
     LevelOutcome out = level_outcome(level);
     out.wall_time_s = seconds_since(start);
@@ -171,7 +189,7 @@ class DryPhysics final : public Physics {
     } else if (contains(settings_.failing_displacements_m, displacement_m)) {
       out.error = fmt::format("dry physics: displacement {} m is listed in STANCESWEEP_DRY_FAIL_DISPLACEMENTS", displacement_m);
     } else {
-      out = task_outcome(task_seed(config, level, displacement_m), displacement_m);
+      out = task_outcome(timing_of(config), task_seed(config, level, displacement_m), displacement_m);
     }
     out.wall_time_s = seconds_since(start);
     return out;
@@ -218,31 +236,37 @@ class DryPhysics final : public Physics {
     return static_cast<std::uint64_t>(plan::task_id_for(config.config_id, displacement_m)) ^ mixed(std::bit_cast<std::uint64_t>(activation_sum));
   }
 
-  TaskOutcome task_outcome(std::uint64_t seed, double displacement_m) const {
+  const DryTiming& timing_of(const plan::Config& config) const {
+    auto it = timings_.find(config.config_id);
+    if (it == timings_.end()) throw std::invalid_argument(fmt::format("dry physics: configuration {} is not in the plan", config.config_id));
+    return it->second;
+  }
+
+  TaskOutcome task_outcome(const DryTiming& timing, std::uint64_t seed, double displacement_m) const {
     TaskOutcome out;
     out.ok = true;
     // Falls before the end in about two runs of three; T <= 0 for some.
-    double time_to_fall_s = (1.5 * timing_.t_end_s) * fraction(seed, 1) - 0.1 * timing_.t_end_s;
-    out.fell = time_to_fall_s < timing_.t_end_s;
-    out.time_to_fall_s = out.fell ? time_to_fall_s : timing_.t_end_s;
+    double time_to_fall_s = (1.5 * timing.t_end_s) * fraction(seed, 1) - 0.1 * timing.t_end_s;
+    out.fell = time_to_fall_s < timing.t_end_s;
+    out.time_to_fall_s = out.fell ? time_to_fall_s : timing.t_end_s;
     out.stability_index = stability_index(out.time_to_fall_s, out.fell);
     out.integrator_steps = 100 + static_cast<long>(10000 * fraction(seed, 2));
-    if (keep_trajectories_) out.trajectory = trajectory(seed, displacement_m, out.time_to_fall_s);
+    if (keep_trajectories_) out.trajectory = trajectory(timing, seed, displacement_m, out.time_to_fall_s);
     return out;
   }
 
   // Output-grid instants strictly before the stop (the fall or t_end); the stop follows them.
-  std::size_t grid_samples_before(double stop_s) const {
-    double span_s = std::max(0.0, stop_s + timing_.perturbation_s);
-    auto samples = static_cast<std::size_t>(std::ceil(span_s * timing_.output_rate_Hz - 1e-9));
+  std::size_t grid_samples_before(const DryTiming& timing, double stop_s) const {
+    double span_s = std::max(0.0, stop_s + timing.perturbation_s);
+    auto samples = static_cast<std::size_t>(std::ceil(span_s * timing.output_rate_Hz - 1e-9));
     return std::min(samples, static_cast<std::size_t>(layout_.max_samples - 1));
   }
 
-  simulate::Trajectory trajectory(std::uint64_t seed, double displacement_m, double stop_s) const {
+  simulate::Trajectory trajectory(const DryTiming& timing, std::uint64_t seed, double displacement_m, double stop_s) const {
     simulate::Trajectory t;
-    std::size_t grid = grid_samples_before(stop_s);
-    for (std::size_t k = 0; k < grid; ++k) t.time_s.push_back(-timing_.perturbation_s + static_cast<double>(k) / timing_.output_rate_Hz);
-    t.time_s.push_back(std::max(stop_s, -timing_.perturbation_s));
+    std::size_t grid = grid_samples_before(timing, stop_s);
+    for (std::size_t k = 0; k < grid; ++k) t.time_s.push_back(-timing.perturbation_s + static_cast<double>(k) / timing.output_rate_Hz);
+    t.time_s.push_back(std::max(stop_s, -timing.perturbation_s));
     std::size_t n = t.samples = t.time_s.size(), coordinates = layout_.coordinate_names.size();
     fill(t.q, n * coordinates, seed, 1);
     fill(t.u, n * coordinates, seed, 2);
@@ -258,15 +282,16 @@ class DryPhysics final : public Physics {
   }
 
   DrySettings settings_;
-  DryTiming timing_;
+  std::map<std::string, DryTiming, std::less<>> timings_;
+  std::size_t variants_;
   bool keep_trajectories_;
   simulate::TrajectoryLayout layout_;
 };
 
 }  // namespace
 
-std::unique_ptr<Physics> make_dry_physics(const spec::SweepSpec& spec, const plan::Plan&) {
-  return std::make_unique<DryPhysics>(spec, settings_from_environment());
+std::unique_ptr<Physics> make_dry_physics(const spec::SweepSpec& spec, const plan::Plan& plan) {
+  return std::make_unique<DryPhysics>(spec, plan, settings_from_environment());
 }
 
 }  // namespace stancesweep::runner

@@ -52,6 +52,19 @@ class Physics {
   virtual LevelOutcome optimise(const plan::Level& level) const = 0;
   virtual TaskOutcome simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
                                const std::atomic<bool>& cancel) const = 0;
+
+  // What the physics built and ran, so tests can prove the sharing of the plan's
+  // stages: one compiled variant per plan variant (shared by every thread and
+  // every task of it), one optimisation per level asked for.
+  virtual std::size_t variants_compiled() const = 0;
+  std::size_t optimisations_run() const { return optimisations_.load(); }
+
+ protected:
+  // Implementations count each optimise() call here.
+  void count_optimisation() const { optimisations_.fetch_add(1, std::memory_order_relaxed); }
+
+ private:
+  mutable std::atomic<std::size_t> optimisations_{0};
 };
 
 // Deterministic, nearly free stand-in physics: outcomes are functions of the

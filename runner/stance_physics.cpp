@@ -3,7 +3,9 @@
 // (core/optimize) and the perturbation simulation of each task (core/simulate).
 // docs/running.md ("The stance physics") says what is built once, per level
 // and per task.
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,6 +16,7 @@
 #include "core/rig/posture.h"
 #include "core/stiffness/quasi_static_muscle.h"
 #include "runner/spec/model_consistency.h"
+#include "runner/spec/spec_reader.h"
 #include "runner/stance_physics_internal.h"
 
 namespace stancesweep::runner {
@@ -24,20 +27,45 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-std::size_t index_of(spec::MuscleModel m) { return m == spec::MuscleModel::Hill ? 0 : 1; }
+// Exhaustive mappings of the specification's choices onto core's: a new
+// enumerator is a -Wswitch warning here, never silently another one.
+std::size_t index_of(spec::MuscleModel m) {
+  switch (m) {
+    case spec::MuscleModel::Hill: return 0;
+    case spec::MuscleModel::Srs: return 1;
+  }
+  throw std::invalid_argument("not a muscle model");
+}
+
+musculature::MuscleKind muscle_kind(spec::MuscleModel m) {
+  switch (m) {
+    case spec::MuscleModel::Hill: return musculature::MuscleKind::Hill;
+    case spec::MuscleModel::Srs: return musculature::MuscleKind::Srs;
+  }
+  throw std::invalid_argument("not a muscle model");
+}
 
 stiffness::TendonMode tendon_mode(spec::TendonMode t) {
-  return t == spec::TendonMode::Compliant ? stiffness::TendonMode::Compliant : stiffness::TendonMode::Rigid;
+  switch (t) {
+    case spec::TendonMode::Compliant: return stiffness::TendonMode::Compliant;
+    case spec::TendonMode::Rigid: return stiffness::TendonMode::Rigid;
+  }
+  throw std::invalid_argument("not a tendon mode");
 }
 
 stiffness::MuscleStiffness stiffness_estimate(spec::StiffnessEstimate s) {
-  return s == spec::StiffnessEstimate::Srs ? stiffness::MuscleStiffness::Srs : stiffness::MuscleStiffness::Hill;
+  switch (s) {
+    case spec::StiffnessEstimate::Srs: return stiffness::MuscleStiffness::Srs;
+    case spec::StiffnessEstimate::Hill: return stiffness::MuscleStiffness::Hill;
+  }
+  throw std::invalid_argument("not a stiffness estimate");
 }
 
-bool plan_uses(const plan::Plan& plan, spec::MuscleModel m) {
+std::vector<spec::MuscleModel> models_used(const plan::Plan& plan) {
+  std::vector<spec::MuscleModel> models;
   for (const plan::Config& c : plan.configs)
-    if (c.muscle_model == m) return true;
-  return false;
+    if (std::find(models.begin(), models.end(), c.muscle_model) == models.end()) models.push_back(c.muscle_model);
+  return models;
 }
 
 std::vector<int> coordinates_named(const model::Model& model, const std::vector<std::string>& names, const std::string& what) {
@@ -55,7 +83,7 @@ simulate::StanceModelSettings stance_settings(const spec::SweepSpec& spec, const
   simulate::StanceModelSettings s;
   s.rig = spec.rig;
   s.anatomy = rig::Anatomy{};  // gait2354's names; the specification has no anatomy section
-  s.muscles.kind = muscle_model == spec::MuscleModel::Hill ? musculature::MuscleKind::Hill : musculature::MuscleKind::Srs;
+  s.muscles.kind = muscle_kind(muscle_model);
   s.muscles.compliant_tendon = spec.muscles.tendon == spec::TendonMode::Compliant;
   s.muscles.activation_dynamics = spec.muscles.activation_dynamics;
   s.perturbation_duration_s = spec.perturbation.duration_s;
@@ -121,10 +149,12 @@ JointMeans joint_means(const std::vector<optimize::AchievedStiffness>& achieved,
 
 }  // namespace
 
-StancePhysics::StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan)
+StancePhysics::StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan) : StancePhysics(spec, models_used(plan)) {}
+
+StancePhysics::StancePhysics(const spec::SweepSpec& spec, const std::vector<spec::MuscleModel>& muscle_models)
     : muscles_(spec.muscles),
+      duration_s_(spec.perturbation.duration_s),
       keep_trajectories_(spec.output.trajectories),
-      optimisation_(optimisation_settings_of(spec)),
       integration_(integration_settings_of(spec)) {
   if (spec.model.optimise_posture)
     throw InputError({spec.source_file, 0, "model.optimise_posture"},
@@ -134,8 +164,8 @@ StancePhysics::StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan
   spec::check_spec_against_model(spec, model);
   const std::vector<double> nominal = rig::initial_posture(model, spec.model.posture, spec.model.posture_overrides);
 
-  for (spec::MuscleModel m : spec::kMuscleModels)
-    if (plan_uses(plan, m)) models_[index_of(m)] = std::make_unique<simulate::StanceModel>(model, stance_settings(spec, model, m, nominal));
+  for (spec::MuscleModel m : muscle_models)
+    models_[index_of(m)] = std::make_unique<simulate::StanceModel>(model, stance_settings(spec, model, m, nominal));
   if (!models_[0] && !models_[1])  // a plan without configurations still has a layout
     models_[0] = std::make_unique<simulate::StanceModel>(model, stance_settings(spec, model, spec::MuscleModel::Hill, nominal));
   reference_ = models_[0] ? models_[0].get() : models_[1].get();
@@ -162,12 +192,23 @@ StancePhysics::StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan
 
   const model::Model& stance = reference_->system().model();
   const rig::Anatomy& anatomy = reference_->settings().anatomy;
-  target_coordinates_ = coordinates_named(stance, target_joint_coordinates(anatomy, spec.coactivation.target_joint), "target joint");
   joint_coordinates_ = {coordinates_named(stance, anatomy.hip_flexion, "hip flexion"),
                         coordinates_named(stance, anatomy.knee_coordinates, "knee"),
                         coordinates_named(stance, anatomy.ankle_flexion, "ankle flexion")};
+  level_settings_ = level_settings(spec);
   posture_ = optimize::stance_posture(*reference_, equilibrium_.q);
-  layout_ = simulate::trajectory_layout(*reference_, integration_, -spec.perturbation.duration_s);
+  layout_ = layout_for(spec.perturbation.duration_s);
+}
+
+LevelSettings StancePhysics::level_settings(const spec::SweepSpec& level_spec) const {
+  const model::Model& stance = reference_->system().model();
+  const rig::Anatomy& anatomy = reference_->settings().anatomy;
+  return {optimisation_settings_of(level_spec),
+          coordinates_named(stance, target_joint_coordinates(anatomy, level_spec.coactivation.target_joint), "target joint")};
+}
+
+simulate::TrajectoryLayout StancePhysics::layout_for(double duration_s) const {
+  return simulate::trajectory_layout(*reference_, integration_, -duration_s);
 }
 
 const simulate::StanceModel* StancePhysics::stance_model(spec::MuscleModel muscle_model) const {
@@ -180,8 +221,11 @@ const simulate::StanceModel& StancePhysics::required_model(spec::MuscleModel mus
   return *m;
 }
 
-LevelOutcome StancePhysics::optimise(const plan::Level& level) const {
+LevelOutcome StancePhysics::optimise(const plan::Level& level) const { return optimise(level, level_settings_); }
+
+LevelOutcome StancePhysics::optimise(const plan::Level& level, const LevelSettings& settings) const {
   const auto start = Clock::now();
+  count_optimisation();
   LevelOutcome out;
   try {
     std::optional<optimize::StiffnessTarget> target;
@@ -189,9 +233,9 @@ LevelOutcome StancePhysics::optimise(const plan::Level& level) const {
       if (!(std::isfinite(level.target_Nm_per_rad) && level.target_Nm_per_rad > 0))
         throw std::invalid_argument(fmt::format("level {}: the target stiffness must be a positive number of Nm/rad, found {}",
                                                 level.level_id, level.target_Nm_per_rad));
-      target = optimize::StiffnessTarget{target_coordinates_, level.target_Nm_per_rad};
+      target = optimize::StiffnessTarget{settings.target_coordinates, level.target_Nm_per_rad};
     }
-    out = level_outcome(optimize::optimise_level(reference_->system().model(), posture_, target, optimisation_));
+    out = level_outcome(optimize::optimise_level(reference_->system().model(), posture_, target, settings.optimisation));
   } catch (const std::exception& e) {
     out = LevelOutcome{};
     out.status = "exception";
@@ -271,19 +315,41 @@ simulate::InitialConditions StancePhysics::initial_conditions(spec::MuscleModel 
 
 SimTK::State StancePhysics::initial_state(spec::MuscleModel muscle_model, const std::vector<double>& activations,
                                           double displacement_m) const {
+  return initial_state(muscle_model, activations, displacement_m, duration_s_);
+}
+
+SimTK::State StancePhysics::initial_state(spec::MuscleModel muscle_model, const std::vector<double>& activations, double displacement_m,
+                                          double duration_s) const {
   if (!std::isfinite(displacement_m))
     throw std::invalid_argument(fmt::format("the displacement must be a finite number of metres, found {}", displacement_m));
-  return simulate::initial_state(required_model(muscle_model), initial_conditions(muscle_model, activations), displacement_m);
+  if (!(std::isfinite(duration_s) && duration_s > 0))
+    throw std::invalid_argument(fmt::format("the perturbation duration must be a positive number of seconds, found {}", duration_s));
+  const simulate::StanceModel& m = required_model(muscle_model);
+  SimTK::State s = simulate::initial_state(m, initial_conditions(muscle_model, activations), displacement_m);
+  if (duration_s == m.settings().perturbation_duration_s) return s;
+  // Another duration of the same built system: the platform starts moving at -duration.
+  m.rig().set_duration(s, duration_s);
+  s.setTime(-duration_s);
+  const SimTK::MultibodySystem& system = m.system().system();
+  system.realize(s, SimTK::Stage::Time);
+  system.prescribe(s);
+  system.realize(s, SimTK::Stage::Velocity);
+  return s;
 }
 
 TaskOutcome StancePhysics::simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
+                                    const std::atomic<bool>& cancel) const {
+  return simulate(config, level, displacement_m, duration_s_, cancel);
+}
+
+TaskOutcome StancePhysics::simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m, double duration_s,
                                     const std::atomic<bool>& cancel) const {
   const auto start = Clock::now();
   TaskOutcome out;
   try {
     if (!level.ok) throw std::invalid_argument(fmt::format("the level failed ({}): {}", level.status, level.error));
     const simulate::StanceModel& m = required_model(config.muscle_model);
-    const SimTK::State initial = initial_state(config.muscle_model, level.activations, displacement_m);
+    const SimTK::State initial = initial_state(config.muscle_model, level.activations, displacement_m, duration_s);
     simulate::PerturbationOutcome p = simulate::simulate_perturbation(m, initial, integration_, cancel);
     out.ok = p.ok;
     out.error = std::move(p.error);
@@ -307,8 +373,70 @@ TaskOutcome StancePhysics::simulate(const plan::Config& config, const LevelOutco
   return out;
 }
 
+namespace {
+
+// A study of several variants: one StancePhysics per plan variant, each level
+// optimised with its own [coactivation] settings on its variant, each task
+// simulated with its configuration's perturbation duration.
+class SweptStancePhysics final : public Physics {
+ public:
+  SweptStancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan) {
+    const std::vector<spec::MuscleModel> models = models_used(plan);
+    for (const plan::Variant& v : plan.variants) variants_.push_back(std::make_unique<StancePhysics>(spec::spec_at(spec, v.axis_values), models));
+    for (const plan::Level& l : plan.levels)
+      levels_.emplace(l.level_id, LevelPlan{l.variant, variants_.at(l.variant)->level_settings(spec::spec_at(spec, l.axis_values))});
+    layout_ = variants_.front()->layout();
+    for (const plan::Config& c : plan.configs) {
+      const std::size_t variant = plan.levels.at(c.level).variant;
+      const double duration_s = spec::spec_at(spec, c.axis_values).perturbation.duration_s;
+      configs_.emplace(c.config_id, ConfigPlan{variant, duration_s});
+      // The store holds every task's trajectory in one shape: the longest of them.
+      layout_.max_samples = std::max(layout_.max_samples, variants_[variant]->layout_for(duration_s).max_samples);
+    }
+  }
+
+  const simulate::TrajectoryLayout& layout() const override { return layout_; }
+  std::size_t variants_compiled() const override { return variants_.size(); }
+
+  LevelOutcome optimise(const plan::Level& level) const override {
+    count_optimisation();
+    const LevelPlan& l = find(levels_, level.level_id, "level");
+    return variants_[l.variant]->optimise(level, l.settings);
+  }
+
+  TaskOutcome simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
+                       const std::atomic<bool>& cancel) const override {
+    const ConfigPlan& c = find(configs_, config.config_id, "configuration");
+    return variants_[c.variant]->simulate(config, level, displacement_m, c.duration_s, cancel);
+  }
+
+ private:
+  struct LevelPlan {
+    std::size_t variant;
+    LevelSettings settings;
+  };
+  struct ConfigPlan {
+    std::size_t variant;
+    double duration_s;
+  };
+
+  template <typename T>
+  static const T& find(const std::map<std::string, T, std::less<>>& map, const std::string& id, const char* what) {
+    auto it = map.find(id);
+    if (it == map.end()) throw std::invalid_argument(fmt::format("the stance physics was not built for {} {}", what, id));
+    return it->second;
+  }
+
+  std::vector<std::unique_ptr<StancePhysics>> variants_;
+  std::map<std::string, LevelPlan, std::less<>> levels_;
+  std::map<std::string, ConfigPlan, std::less<>> configs_;
+  simulate::TrajectoryLayout layout_;
+};
+
+}  // namespace
+
 std::unique_ptr<Physics> make_stance_physics(const spec::SweepSpec& spec, const plan::Plan& plan) {
-  return std::make_unique<StancePhysics>(spec, plan);
+  return std::make_unique<SweptStancePhysics>(spec, plan);
 }
 
 }  // namespace stancesweep::runner

@@ -3,10 +3,13 @@
 // so that tests can look at what it builds: the stance models, the standing
 // equilibrium, the static posture and a task's initial state.
 //
-// Built once (constructor): the model, one StanceModel per muscle model of the
-// plan, the standing equilibrium and the optimiser's StaticPosture at it.
-// Immutable afterwards; optimise() and simulate() may run on many threads at
-// once, each simulation with its own SimTK::State.
+// StancePhysics is one variant of a study, built once (constructor): the model,
+// one StanceModel per muscle model of the plan, the standing equilibrium and the
+// optimiser's StaticPosture at it. Immutable afterwards; optimise() and
+// simulate() may run on many threads at once, each simulation with its own
+// SimTK::State. make_stance_physics builds one per plan variant (SweptStancePhysics
+// in stance_physics.cpp) and gives each level its optimisation settings and each
+// configuration its perturbation duration (a State input: no new model).
 #include <array>
 #include <memory>
 #include <vector>
@@ -20,14 +23,32 @@
 
 namespace stancesweep::runner {
 
+// What a level's optimisation depends on beyond the variant: the [coactivation] settings.
+struct LevelSettings {
+  optimize::OptimisationSettings optimisation;
+  std::vector<int> target_coordinates;  // the target joint's coordinates, both legs
+};
+
 class StancePhysics final : public Physics {
  public:
+  // `spec` is the variant's (spec::spec_at); its axes, if any, are ignored.
+  StancePhysics(const spec::SweepSpec& spec, const std::vector<spec::MuscleModel>& muscle_models);
   StancePhysics(const spec::SweepSpec& spec, const plan::Plan& plan);
 
   const simulate::TrajectoryLayout& layout() const override { return layout_; }
+  // With the variant's own [coactivation] settings and [perturbation] duration.
   LevelOutcome optimise(const plan::Level& level) const override;
   TaskOutcome simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m,
                        const std::atomic<bool>& cancel) const override;
+  std::size_t variants_compiled() const override { return 1; }
+
+  // The settings of a level whose specification (spec::spec_at) is `level_spec`.
+  LevelSettings level_settings(const spec::SweepSpec& level_spec) const;
+  LevelOutcome optimise(const plan::Level& level, const LevelSettings& settings) const;
+  TaskOutcome simulate(const plan::Config& config, const LevelOutcome& level, double displacement_m, double duration_s,
+                       const std::atomic<bool>& cancel) const;
+  // The trajectory layout of a perturbation of `duration_s`.
+  simulate::TrajectoryLayout layout_for(double duration_s) const;
 
   // The stance model of a muscle model; nullptr when the plan does not use it.
   const simulate::StanceModel* stance_model(spec::MuscleModel muscle_model) const;
@@ -40,7 +61,7 @@ class StancePhysics final : public Physics {
   // Model coordinates (rad or m) of the optimisation and of every initial state.
   const std::vector<double>& posture_q() const { return equilibrium_.q; }
   const optimize::StaticPosture& static_posture() const { return posture_; }
-  const optimize::OptimisationSettings& optimisation_settings() const { return optimisation_; }
+  const optimize::OptimisationSettings& optimisation_settings() const { return level_settings_.optimisation; }
   const simulate::IntegrationSettings& integration_settings() const { return integration_; }
 
   // A task's initial conditions and state. Hill: fibres in equilibrium at the
@@ -49,6 +70,8 @@ class StancePhysics final : public Physics {
   simulate::InitialConditions initial_conditions(spec::MuscleModel muscle_model, const std::vector<double>& activations) const;
   SimTK::State initial_state(spec::MuscleModel muscle_model, const std::vector<double>& activations,
                              double displacement_m) const;
+  SimTK::State initial_state(spec::MuscleModel muscle_model, const std::vector<double>& activations, double displacement_m,
+                             double duration_s) const;
 
   // An optimiser's solution as the runner sees it (optimise() without Ipopt):
   // ok also for an infeasible target solved to its nearest achievable value.
@@ -58,13 +81,13 @@ class StancePhysics final : public Physics {
   const simulate::StanceModel& required_model(spec::MuscleModel muscle_model) const;
 
   spec::MusclesSection muscles_;
+  double duration_s_ = 0.0;  // the variant's perturbation duration
   bool keep_trajectories_ = true;
   std::array<std::unique_ptr<simulate::StanceModel>, 2> models_;  // indexed by spec::MuscleModel
   const simulate::StanceModel* reference_ = nullptr;
   optimize::StandingEquilibrium equilibrium_;
   optimize::StaticPosture posture_;
-  optimize::OptimisationSettings optimisation_;
-  std::vector<int> target_coordinates_;             // the target joint's coordinates, both legs
+  LevelSettings level_settings_;                    // the variant's own
   std::array<std::vector<int>, 3> joint_coordinates_;  // hip, knee, ankle flexion: the reported stiffness
   simulate::IntegrationSettings integration_;
   simulate::TrajectoryLayout layout_;

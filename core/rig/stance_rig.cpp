@@ -104,6 +104,7 @@ Vec3 PlatformMotion::profile(double displacement_m, double duration_s, double t)
 
 void PlatformMotion::realizeTopology(State& state) const {
   displacement_ = state.allocateDiscreteVariable(subsystem_, Stage::Instance, new Value<double>(0.0));
+  duration_ = state.allocateDiscreteVariable(subsystem_, Stage::Instance, new Value<double>(duration_s_));
 }
 
 double PlatformMotion::displacement(const State& s) const {
@@ -114,14 +115,22 @@ void PlatformMotion::set_displacement(State& s, double displacement_m) const {
   Value<double>::updDowncast(s.updDiscreteVariable(subsystem_, displacement_)).upd() = displacement_m;
 }
 
+double PlatformMotion::duration(const State& s) const {
+  return Value<double>::downcast(s.getDiscreteVariable(subsystem_, duration_)).get();
+}
+
+void PlatformMotion::set_duration(State& s, double duration_s) const {
+  Value<double>::updDowncast(s.updDiscreteVariable(subsystem_, duration_)).upd() = duration_s;
+}
+
 void PlatformMotion::calcPrescribedPosition(const State& s, int, Real* q) const {
-  q[0] = profile(displacement(s), duration_s_, s.getTime())[0];
+  q[0] = profile(displacement(s), duration(s), s.getTime())[0];
 }
 void PlatformMotion::calcPrescribedPositionDot(const State& s, int, Real* qdot) const {
-  qdot[0] = profile(displacement(s), duration_s_, s.getTime())[1];
+  qdot[0] = profile(displacement(s), duration(s), s.getTime())[1];
 }
 void PlatformMotion::calcPrescribedPositionDotDot(const State& s, int, Real* qdotdot) const {
-  qdotdot[0] = profile(displacement(s), duration_s_, s.getTime())[2];
+  qdotdot[0] = profile(displacement(s), duration(s), s.getTime())[2];
 }
 
 StanceRig add_stance_rig(multibody::ModelSystem& ms, const RigSection& settings, const Anatomy& anatomy,

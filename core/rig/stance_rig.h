@@ -5,8 +5,9 @@
 // platform, bushings at the knees and the back, and coordinate limit forces on
 // the knees and lumbar extension.
 //
-// The platform displacement D of a task lives in the State (set_displacement),
-// so one built system serves every displacement.
+// The platform displacement D of a task and the perturbation's duration live in
+// the State (set_displacement, set_duration), so one built system serves every
+// displacement and every duration.
 #include <vector>
 
 #include "core/common/simbody.h"
@@ -29,6 +30,9 @@ class PlatformMotion : public SimTK::Motion::Custom::Implementation {
 
   double displacement(const SimTK::State& s) const;
   void set_displacement(SimTK::State& s, double displacement_m) const;
+  // The duration the system was built with, unless set in the State.
+  double duration(const SimTK::State& s) const;
+  void set_duration(SimTK::State& s, double duration_s) const;
   // Platform position, velocity and acceleration at time t for displacement D.
   static SimTK::Vec3 profile(double displacement_m, double duration_s, double t);
 
@@ -37,6 +41,7 @@ class PlatformMotion : public SimTK::Motion::Custom::Implementation {
   double duration_s_;
   // Assigned once while the topology is realized, before any simulation starts.
   mutable SimTK::DiscreteVariableIndex displacement_;
+  mutable SimTK::DiscreteVariableIndex duration_;
 };
 
 struct StanceRig {
@@ -44,6 +49,7 @@ struct StanceRig {
   const forces::SpherePlaneContact* contact = nullptr;  // owned by the force subsystem
   const PlatformMotion* motion = nullptr;               // owned by the platform's Motion
   void set_displacement(SimTK::State& s, double displacement_m) const { motion->set_displacement(s, displacement_m); }
+  void set_duration(SimTK::State& s, double duration_s) const { motion->set_duration(s, duration_s); }
 };
 
 // Adds the rig to a ModelSystem whose topology is not realized yet. `posture`

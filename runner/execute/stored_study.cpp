@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "core/common/input_error.h"
 #include "runner/spec/canonical_toml.h"
@@ -115,12 +116,18 @@ void require_only_added_axis_values(const spec::SweepSpec& stored, const spec::S
   aligned.coactivation.levels_Nm_per_rad = stored.coactivation.levels_Nm_per_rad;
   aligned.coactivation.include_base = stored.coactivation.include_base;
   aligned.perturbation.displacements_m = stored.perturbation.displacements_m;
+  // Generic axes: the same keys, each keeping its values (a new or dropped key is a difference below).
+  auto key_of = [](const spec::SweptKey& a) { return a.key; };
+  std::vector<std::string> stored_keys, extended_keys;
+  std::transform(stored.axes.begin(), stored.axes.end(), std::back_inserter(stored_keys), key_of);
+  std::transform(extended.axes.begin(), extended.axes.end(), std::back_inserter(extended_keys), key_of);
+  if (stored_keys == extended_keys) aligned.axes = stored.axes;
   std::vector<std::string> changed;
   collect_differences(spec::spec_to_table(stored), spec::spec_to_table(aligned), "", changed);
   if (!changed.empty())
     throw InputError({extended.source_file, 0, changed.front()},
-                     fmt::format("differs from the store's study in {}; resume --spec may only add co-activation levels, displacements "
-                                 "or muscle models (start a new store for other changes)",
+                     fmt::format("differs from the store's study in {}; resume --spec may only add co-activation levels, displacements, "
+                                 "muscle models or values of the study's axes (start a new store for other changes)",
                                  spec::joined(changed, ", ")));
   auto same = [](auto a, auto b) { return a == b; };
   require_kept(extended, "muscles.models", model_names(missing_from(stored.muscles.models, extended.muscles.models, same)));
@@ -130,6 +137,11 @@ void require_only_added_axis_values(const spec::SweepSpec& stored, const spec::S
     require_kept(extended, "coactivation.include_base", {"the base level"});
   require_kept(extended, "perturbation.displacements_m",
                printed(missing_from(stored.perturbation.displacements_m, extended.perturbation.displacements_m, same_value), "m"));
+  for (std::size_t a = 0; a < stored.axes.size(); ++a) {
+    std::vector<std::string> dropped;
+    for (const spec::AxisValue& v : missing_from(stored.axes[a].values, extended.axes[a].values, same)) dropped.push_back(v.text);
+    require_kept(extended, stored.axes[a].key.c_str(), dropped);
+  }
 }
 
 void require_same_study(const results::StudyDefinition& in_store, const results::StudyDefinition& planned, const std::string& store_path) {

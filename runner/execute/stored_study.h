@@ -19,7 +19,8 @@ spec::SweepSpec stored_spec(const results::Provenance& stored, const std::string
 void require_same_model(const spec::SweepSpec& spec, const results::Provenance& stored, const std::string& store_path);
 
 // `extended` equals `stored` except for added co-activation levels (the base
-// level included), displacements or muscle models; nothing removed.
+// level included), displacements, muscle models or values of the same generic
+// axes; nothing removed.
 void require_only_added_axis_values(const spec::SweepSpec& stored, const spec::SweepSpec& extended);
 
 // The store holds exactly the levels, configurations and tasks of `planned`,

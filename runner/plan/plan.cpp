@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <limits>
+#include <set>
 
 #include "runner/spec/axis.h"
+#include "runner/spec/spec_reader.h"
 
 namespace stancesweep::plan {
 
@@ -16,17 +19,58 @@ constexpr std::uint64_t kFnvOffsetBasis = 14695981039346656037ULL;
 constexpr std::uint64_t kFnvPrime = 1099511628211ULL;
 constexpr std::uint64_t kNonNegativeInt64 = 0x7fffffffffffffffULL;
 
-std::vector<Level> make_levels(const spec::CoactivationSection& coactivation) {
+constexpr std::array kVariantStages{spec::AxisStage::Variant};
+constexpr std::array kLevelStages{spec::AxisStage::Variant, spec::AxisStage::Level};
+constexpr std::array kAllStages{spec::AxisStage::Variant, spec::AxisStage::Level, spec::AxisStage::Task};
+
+bool has_stage(std::span<const spec::AxisStage> stages, spec::AxisStage stage) {
+  return std::find(stages.begin(), stages.end(), stage) != stages.end();
+}
+
+// Every combination of the values of the axes of `stage`, on top of `base`; the last axis fastest.
+std::vector<AxisChoice> combinations(const std::vector<spec::SweptKey>& axes, spec::AxisStage stage, const AxisChoice& base) {
+  std::vector<AxisChoice> out{base};
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    if (axes[a].stage != stage) continue;
+    std::vector<AxisChoice> next;
+    for (const AxisChoice& c : out)
+      for (std::size_t v = 0; v < axes[a].values.size(); ++v) {
+        next.push_back(c);
+        next.back()[a] = v;
+      }
+    out = std::move(next);
+  }
+  return out;
+}
+
+std::vector<Variant> make_variants(const std::vector<spec::SweptKey>& axes) {
+  std::vector<Variant> variants;
+  for (AxisChoice& c : combinations(axes, spec::AxisStage::Variant, AxisChoice(axes.size(), 0)))
+    variants.push_back({axis_suffix(axes, c, kVariantStages), std::move(c)});
+  return variants;
+}
+
+std::vector<Level> make_levels(const std::vector<spec::SweptKey>& axes, const std::vector<Variant>& variants,
+                               const spec::CoactivationSection& coactivation) {
   std::vector<Level> levels;
-  if (coactivation.include_base) levels.push_back({kBaseLevelId, true, std::numeric_limits<double>::quiet_NaN()});
-  for (double target : coactivation.levels_Nm_per_rad) levels.push_back({level_id_for(target), false, target});
+  for (std::size_t v = 0; v < variants.size(); ++v)
+    for (const AxisChoice& c : combinations(axes, spec::AxisStage::Level, variants[v].axis_values)) {
+      std::string suffix = axis_suffix(axes, c, kLevelStages);
+      if (coactivation.include_base)
+        levels.push_back({kBaseLevelId + suffix, true, std::numeric_limits<double>::quiet_NaN(), kBaseLevelId, v, c});
+      for (double target : coactivation.levels_Nm_per_rad)
+        levels.push_back({level_id_for(target) + suffix, false, target, level_id_for(target), v, c});
+    }
   return levels;
 }
 
-std::vector<Config> make_configs(const std::vector<spec::MuscleModel>& models, const std::vector<Level>& levels) {
+std::vector<Config> make_configs(const std::vector<spec::SweptKey>& axes, const std::vector<spec::MuscleModel>& models,
+                                 const std::vector<Level>& levels) {
   std::vector<Config> configs;
   for (spec::MuscleModel model : models)
-    for (std::size_t level = 0; level < levels.size(); ++level) configs.push_back({config_id_for(model, levels[level].level_id), model, level});
+    for (std::size_t level = 0; level < levels.size(); ++level)
+      for (AxisChoice& c : combinations(axes, spec::AxisStage::Task, levels[level].axis_values))
+        configs.push_back({config_id_for(model, levels[level].target_id) + axis_suffix(axes, c, kAllStages), model, level, std::move(c)});
   return configs;
 }
 
@@ -38,14 +82,38 @@ std::vector<Task> make_tasks(const std::vector<Config>& configs, const std::vect
   return tasks;
 }
 
+// Each distinct combination the plan uses reads as a specification.
+void check_combinations(const spec::SweepSpec& spec, const std::vector<Config>& configs) {
+  if (spec.axes.empty()) return;
+  std::set<AxisChoice> seen;
+  for (const Config& c : configs)
+    if (seen.insert(c.axis_values).second) spec::spec_at(spec, c.axis_values);
+}
+
 }  // namespace
 
 Plan make_plan(const spec::SweepSpec& spec) {
   Plan plan;
-  plan.levels = make_levels(spec.coactivation);
-  plan.configs = make_configs(spec.muscles.models, plan.levels);
+  plan.axes = spec.axes;
+  plan.variants = make_variants(plan.axes);
+  plan.levels = make_levels(plan.axes, plan.variants, spec.coactivation);
+  plan.configs = make_configs(plan.axes, spec.muscles.models, plan.levels);
+  check_combinations(spec, plan.configs);
   plan.tasks = make_tasks(plan.configs, spec.perturbation.displacements_m);
   return plan;
+}
+
+std::string axis_suffix(const std::vector<spec::SweptKey>& axes, const AxisChoice& choice, std::span<const spec::AxisStage> stages) {
+  std::string suffix;
+  for (std::size_t a = 0; a < axes.size(); ++a)
+    if (has_stage(stages, axes[a].stage)) suffix += fmt::format("-{}={}", axes[a].id_name, axes[a].values.at(choice.at(a)).text);
+  return suffix;
+}
+
+std::vector<std::pair<std::string, std::string>> swept_values(const Plan& plan, const AxisChoice& choice) {
+  std::vector<std::pair<std::string, std::string>> values;
+  for (std::size_t a = 0; a < plan.axes.size(); ++a) values.emplace_back(plan.axes[a].key, plan.axes[a].values.at(choice.at(a)).text);
+  return values;
 }
 
 std::string level_id_for(double target_Nm_per_rad) {

@@ -1,27 +1,48 @@
 #pragma once
-// A specification expands into levels (static optimisations), configurations
-// (muscle model x level) and tasks (configuration x displacement). Ids depend
+// A specification expands into variants (compiled stance models: one per
+// combination of the variant-stage axes), levels (static optimisations: variant
+// x level-stage axes x co-activation target), configurations (muscle model x
+// level x task-stage axes) and tasks (configuration x displacement). Ids depend
 // only on a thing's own inputs, so adding axis values never renumbers old work.
+//
+// Ids name the swept values: with no generic axes they are "base", "k150",
+// "srs-k150"; each axis appends "-" + its id name + "=" + the value's canonical
+// text (runner/spec/swept_keys.h), axes in key order: a level
+// "k150-contact.stiffness=2e8", a configuration "srs-k150-contact.stiffness=2e8-duration_s=0.5".
 #include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "runner/spec/sweep_spec.h"
 
 namespace stancesweep::plan {
 
+// Per generic axis (spec::SweepSpec::axes order), the index of the value used;
+// 0 for the axes of a later stage than the thing's.
+using AxisChoice = std::vector<std::size_t>;
+
+struct Variant {
+  std::string suffix;  // the variant axes' "-key=value" parts; empty with none
+  AxisChoice axis_values;
+};
+
 struct Level {
-  std::string level_id;           // "base", or "k" + target, e.g. "k150", "k152.5"
+  std::string level_id;           // "base", or "k" + target, e.g. "k150", "k152.5", then the variant and level axes
   bool is_base = false;
   double target_Nm_per_rad = 0.0; // NaN for the base level
+  std::string target_id;          // "base" or "k" + target, without the axes
+  std::size_t variant = 0;        // index into Plan::variants
+  AxisChoice axis_values;         // variant and level axes
 };
 
 struct Config {
-  std::string config_id;  // muscle model + "-" + level_id, e.g. "srs-k150", "hill-base"
+  std::string config_id;  // muscle model + "-" + target id + every axis, e.g. "srs-k150", "hill-base"
   spec::MuscleModel muscle_model = spec::MuscleModel::Hill;
   std::size_t level = 0;  // index into Plan::levels
+  AxisChoice axis_values; // every axis
 };
 
 struct Task {
@@ -31,20 +52,30 @@ struct Task {
 };
 
 struct Plan {
+  std::vector<spec::SweptKey> axes;  // the specification's generic axes
+  std::vector<Variant> variants;     // at least one
   std::vector<Level> levels;
   std::vector<Config> configs;
   std::vector<Task> tasks;  // grouped by configuration, displacements ascending
 };
 
-// Levels: the base first (if included), then the targets ascending. Configurations:
-// the muscle models in specification order, each over every level. Tasks:
-// configuration-major, displacements ascending.
+// Variants: the variant axes' combinations, the last axis (in key order) fastest.
+// Levels: variant-major, then the level axes' combinations, then the base first
+// (if included) and the targets ascending. Configurations: the muscle models in
+// specification order, each over every level, each over the task axes'
+// combinations. Tasks: configuration-major, displacements ascending.
+// Every combination is read (spec::spec_at): one the specification rejects is an InputError.
 Plan make_plan(const spec::SweepSpec& spec);
+
+// The "-key=value" parts of the axes of the given stages, in key order.
+std::string axis_suffix(const std::vector<spec::SweptKey>& axes, const AxisChoice& choice, std::span<const spec::AxisStage> stages);
 
 inline constexpr const char* kBaseLevelId = "base";
 // "k" + the target in its shortest exact decimal, never an exponent: "k150", "k152.5".
 std::string level_id_for(double target_Nm_per_rad);
 std::string config_id_for(spec::MuscleModel muscle_model, const std::string& level_id);
+// The value of each swept key at a level or configuration, as (key, canonical text).
+std::vector<std::pair<std::string, std::string>> swept_values(const Plan& plan, const AxisChoice& choice);
 
 // The string a task id hashes: config_id + "|" + displacement with 9 decimals,
 // e.g. "srs-k150|-0.050000000". Ids are stored, so this must never change.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "runner/spec/swept_keys.h"
+
 namespace stancesweep::spec {
 
 namespace {
@@ -176,13 +178,15 @@ void write_table(std::string& out, const toml::table& table, const std::string& 
 }  // namespace
 
 toml::table spec_to_table(const SweepSpec& spec) {
-  return toml::table{{"model", model_table(spec.model)},
+  toml::table t{{"model", model_table(spec.model)},
                      {"rig", rig_table(spec.rig)},
                      {"muscles", muscles_table(spec.muscles)},
                      {"coactivation", coactivation_table(spec.coactivation)},
                      {"perturbation", perturbation_table(spec.perturbation)},
                      {"simulation", simulation_table(spec.simulation)},
                      {"output", toml::table{{"trajectories", spec.output.trajectories}, {"muscle_forces", spec.output.muscle_forces}}}};
+  for (const SweptKey& axis : spec.axes) put_axis_values(t, axis);
+  return t;
 }
 
 std::string canonical_toml(const toml::table& table) {

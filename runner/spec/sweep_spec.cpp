@@ -1,9 +1,42 @@
 #include "runner/spec/sweep_spec.h"
 
+#include <stdexcept>
+
 namespace stancesweep::spec {
 
-const char* to_string(MuscleModel m) { return m == MuscleModel::Hill ? "hill" : "srs"; }
-const char* to_string(TendonMode t) { return t == TendonMode::Compliant ? "compliant" : "rigid"; }
-const char* to_string(StiffnessEstimate s) { return s == StiffnessEstimate::Srs ? "srs" : "hill"; }
+// Exhaustive switches: a new enumerator without a name fails to compile with
+// -Wswitch instead of being printed as another one.
+const char* to_string(MuscleModel m) {
+  switch (m) {
+    case MuscleModel::Hill: return "hill";
+    case MuscleModel::Srs: return "srs";
+  }
+  throw std::invalid_argument("to_string: not a MuscleModel");
+}
+
+const char* to_string(TendonMode t) {
+  switch (t) {
+    case TendonMode::Compliant: return "compliant";
+    case TendonMode::Rigid: return "rigid";
+  }
+  throw std::invalid_argument("to_string: not a TendonMode");
+}
+
+const char* to_string(StiffnessEstimate s) {
+  switch (s) {
+    case StiffnessEstimate::Srs: return "srs";
+    case StiffnessEstimate::Hill: return "hill";
+  }
+  throw std::invalid_argument("to_string: not a StiffnessEstimate");
+}
+
+const char* to_string(AxisStage s) {
+  switch (s) {
+    case AxisStage::Task: return "task";
+    case AxisStage::Level: return "level";
+    case AxisStage::Variant: return "variant";
+  }
+  throw std::invalid_argument("to_string: not an AxisStage");
+}
 
 }  // namespace stancesweep::spec

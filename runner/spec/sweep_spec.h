@@ -4,9 +4,11 @@
 // (shared/docs/interface.md, schemas/sweep.schema.json). Units are in the names
 // where a type does not carry them; angles a user types are in degrees.
 #include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/rig/rig_settings.h"
@@ -115,6 +117,33 @@ struct OutputSection {
   bool operator==(const OutputSection&) const = default;
 };
 
+// A generic sweep axis: a key of the specification that normally holds one number
+// or one choice, given a list or a {start, stop, step} range instead
+// (runner/spec/swept_keys.h says which keys can be swept and at what stage).
+enum class AxisStage {
+  Task,     // a State input of each simulation (perturbation.duration_s): no new optimisation
+  Level,    // new static optimisations on the same compiled model (coactivation.*)
+  Variant,  // a new compiled stance model (rig, muscles, simulation, model posture)
+};
+inline constexpr std::array kAxisStages{AxisStage::Task, AxisStage::Level, AxisStage::Variant};
+const char* to_string(AxisStage s);  // "task", "level", "variant"
+
+struct AxisValue {
+  std::variant<double, std::int64_t, std::string> value;  // as the key's scalar is read
+  std::string text;  // canonical: shortest round-trip number (runner/spec/swept_keys.h) or the choice
+
+  bool operator==(const AxisValue&) const = default;
+};
+
+struct SweptKey {
+  std::string key;      // the dotted key, e.g. "rig.contact.stiffness"
+  std::string id_name;  // the key without its section ("contact.stiffness"): used in ids
+  AxisStage stage = AxisStage::Variant;
+  std::vector<AxisValue> values;  // distinct; numbers ascending, choices in alphabetical order
+
+  bool operator==(const SweptKey&) const = default;
+};
+
 struct SweepSpec {
   ModelSection model;
   RigSection rig;
@@ -123,6 +152,9 @@ struct SweepSpec {
   PerturbationSection perturbation;
   SimulationSection simulation;
   OutputSection output;
+  // The generic axes, sorted by key. The sections above hold each axis' first value;
+  // spec_at (runner/spec/spec_reader.h) gives the specification at any combination.
+  std::vector<SweptKey> axes;
 
   std::string source_file;                 // as given on the command line
   std::string source_text;                 // the file's text, unchanged

@@ -92,12 +92,16 @@ void Fields::fail(std::string_view key, const std::string& problem) const {
   fail_at(node, dotted(key), problem);
 }
 
-void Fields::fail_at(const toml::node* node, const std::string& dotted_key, const std::string& problem) const {
-  if (!node) throw InputError({display_name_, 0, dotted_key}, problem);
+InputLocation location_of(const toml::node* node, const std::string& display_name, const std::string& dotted_key) {
+  if (!node) return {display_name, 0, dotted_key};
   const toml::source_region& where = node->source();
   // A value from a --set override carries the override as its source path.
-  if (where.path && *where.path != display_name_) throw InputError({*where.path, 0, dotted_key}, problem);
-  throw InputError({display_name_, static_cast<int>(where.begin.line), dotted_key}, problem);
+  if (where.path && *where.path != display_name) return {*where.path, 0, dotted_key};
+  return {display_name, static_cast<int>(where.begin.line), dotted_key};
+}
+
+void Fields::fail_at(const toml::node* node, const std::string& dotted_key, const std::string& problem) const {
+  throw InputError(location_of(node, display_name_, dotted_key), problem);
 }
 
 double Fields::to_number(const toml::node& node, const std::string& dotted_key, const NumberRule& rule) const {

@@ -28,6 +28,10 @@ NumberRule any_number(std::string_view unit = {});
 NumberRule positive(std::string_view unit = {});
 NumberRule non_negative(std::string_view unit = {});
 
+// Where a node of the specification is: its file and line, or the --set override
+// it came from; the file alone when `node` is null.
+InputLocation location_of(const toml::node* node, const std::string& display_name, const std::string& dotted_key);
+
 class Fields {
  public:
   // `table` may be null (the section is absent): every read then gives its fallback.

@@ -17,3 +17,4 @@ ss_add_test(test_results_store_concurrency SOURCES store_concurrency_test.cpp LI
 ss_add_test(test_results_layout_doc SOURCES layout_doc_test.cpp LIBS ss_results_test_fixture stancesweep_hdf5)
 
 add_subdirectory(report)
+ss_add_test(test_results_store_format_v1 SOURCES store_format_v1_test.cpp LIBS ss_results)

@@ -26,3 +26,4 @@ add_test(NAME test_execute_kill COMMAND ${PROJECT_SOURCE_DIR}/tools/kill_test.sh
                                         ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.toml)
 set_tests_properties(test_execute_kill PROPERTIES LABELS slow TIMEOUT 900
                      ENVIRONMENT "STANCESWEEP_DRY_LEVEL_COST_US=400000;STANCESWEEP_DRY_TASK_COST_US=40000")
+ss_add_test(test_execute_axes SOURCES axes_execute_test.cpp LIBS ss_execute ss_physics ss_execute_test_fixture fmt::fmt LABELS concurrency)

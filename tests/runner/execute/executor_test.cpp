@@ -203,6 +203,7 @@ class Recorder final : public runner::Physics {
     note("simulating " + config.config_id);
     return inner_.simulate(config, level, displacement_m, cancel);
   }
+  std::size_t variants_compiled() const override { return inner_.variants_compiled(); }
   std::vector<std::string> events() const {
     std::lock_guard lock(mutex_);
     return events_;

@@ -185,7 +185,7 @@ TEST(StancePhysics, BaseLevelOptimisesOnTheExampleModel) {
 // not (about 9 s).
 TEST(StancePhysics, KneeLevelReachesItsTarget) {
   const Quick& q = quick();
-  const plan::Level k200{plan::level_id_for(200.0), false, 200.0};
+  const plan::Level k200{plan::level_id_for(200.0), false, 200.0, plan::level_id_for(200.0), 0, {}};
   const LevelOutcome level = q.setup.physics->optimise(k200);
   ASSERT_TRUE(level.ok) << level.status << ": " << level.error;
   // Mean of both knees, SRS estimate (the spec's default): the constraint's
@@ -299,6 +299,40 @@ TEST_P(Simulation, At20cmGivesAFiniteTimeToFallAndRepeatsBitForBitOnTwoThreads) 
 }
 
 INSTANTIATE_TEST_SUITE_P(StancePhysics, Simulation, testing::Values("hill-base", "srs-base"));
+
+// The perturbation duration is a State input: a model built for 0.25 s simulates
+// a 0.5 s perturbation exactly as a model built for 0.5 s does (bit for bit).
+TEST(StancePhysics, ADurationSetInTheStateMatchesAModelBuiltForIt) {
+  const std::vector<std::string> short_run{"simulation.t_end_s=0.1"};  // the perturbation and 0.1 s after it
+  Study built_for_quarter = make_setup(short_run);
+  std::vector<std::string> half = short_run;
+  half.push_back("perturbation.duration_s=0.5");
+  Study built_for_half = make_setup(half);
+  const plan::Config& config = *plan::find_config(built_for_quarter.plan, "srs-base");
+  const LevelOutcome& base = quick().base;
+  ASSERT_TRUE(base.ok) << base.error;
+  const TaskOutcome set_in_state = built_for_quarter.physics->simulate(config, base, 0.2, 0.5, kNotCancelled);
+  const TaskOutcome built = built_for_half.physics->simulate(config, base, 0.2, kNotCancelled);
+  ASSERT_TRUE(built.ok) << built.error;
+  EXPECT_EQ(set_in_state.trajectory.time_s.front(), -0.5);
+  expect_identical(set_in_state, built);
+}
+
+TEST(StancePhysics, CompilesOneVariantPerVariantAxisValueAndNoneForATaskAxis) {
+  spec::SweepSpec task_axis = spec::read_spec_file(source_path("examples/quick.toml"), {"perturbation.duration_s=[0.25, 0.5]"});
+  auto with_durations = runner::make_stance_physics(task_axis, plan::make_plan(task_axis));
+  EXPECT_EQ(with_durations->variants_compiled(), 1u);
+  // The store's trajectories hold the longest perturbation's samples: (0.5 s + t_end 2 s) x 50 Hz + the start and the fall.
+  EXPECT_EQ(with_durations->layout().max_samples, 127);
+  spec::SweepSpec variant_axis = spec::read_spec_file(source_path("examples/quick.toml"), {"rig.contact.stiffness=[1e7, 1e8]"});
+  plan::Plan plan = plan::make_plan(variant_axis);
+  auto with_stiffnesses = runner::make_stance_physics(variant_axis, plan);
+  EXPECT_EQ(with_stiffnesses->variants_compiled(), 2u);
+  // Each level is optimised on its own variant, once.
+  const LevelOutcome soft = with_stiffnesses->optimise(*plan::find_level(plan, "base-contact.stiffness=1e7"));
+  EXPECT_TRUE(soft.ok) << soft.error;
+  EXPECT_EQ(with_stiffnesses->optimisations_run(), 1u);
+}
 
 TEST(StancePhysics, ANonFiniteDisplacementFailsWithAReason) {
   const Quick& q = quick();

@@ -119,7 +119,7 @@ TEST(StudyDefinition, AnUnreadableModelFileIsAnInputError) {
 }
 
 TEST(LevelResult, KeepsEveryFieldOfTheOutcome) {
-  plan::Level level{"k300", false, 300.0};
+  plan::Level level{"k300", false, 300.0, "k300", 0, {}};
   results::LevelResult r = execute::to_level_result(level, solved_level(), 3);
   EXPECT_EQ(r.level_id, "k300");
   EXPECT_TRUE(r.ok);
@@ -139,7 +139,7 @@ TEST(LevelResult, AFailedLevelHasOneNaNActivationPerMuscle) {
   runner::LevelOutcome failed;
   failed.status = "Infeasible_Problem_Detected";
   failed.error = "the target is out of reach";
-  results::LevelResult r = execute::to_level_result({"k900", false, 900.0}, failed, 4);
+  results::LevelResult r = execute::to_level_result({"k900", false, 900.0, "k900", 0, {}}, failed, 4);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.error, "the target is out of reach");
   ASSERT_EQ(r.activations.size(), 4u);
@@ -198,7 +198,7 @@ TEST(TaskResult, ATaskOfAFailedLevelSaysWhichLevelAndWhy) {
   runner::LevelOutcome failed;
   failed.status = "Maximum_Iterations_Exceeded";
   failed.error = "no convergence in 3000 iterations";
-  results::TaskResult r = execute::failed_level_task_result({99, 0, 0.2}, {"k900", false, 900.0}, failed);
+  results::TaskResult r = execute::failed_level_task_result({99, 0, 0.2}, {"k900", false, 900.0, "k900", 0, {}}, failed);
   EXPECT_EQ(r.task_id, 99);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("k900"), std::string::npos);

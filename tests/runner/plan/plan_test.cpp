@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/common/input_error.h"
 #include "runner/spec/spec_reader.h"
 #include "tests/support/test_paths.h"
 
@@ -126,6 +127,99 @@ TEST(Plan, IdsStayTheSameWhenAxisValuesAreAdded) {
     const Task* same = find_task(large, config_id, t.displacement_m);
     ASSERT_NE(same, nullptr) << config_id << " " << t.displacement_m;
     EXPECT_EQ(same->task_id, t.task_id) << config_id << " " << t.displacement_m;
+  }
+}
+
+// ---------------------------------------------------------------- generic axes
+Plan quick_with(const std::vector<std::string>& overrides) {
+  std::vector<std::string> all{"model.file=" + test::reference_model("gait2354_simbody.osim")};
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  return make_plan(spec::read_spec_file(test::source_path("examples/quick.toml"), all));
+}
+
+std::vector<std::string> config_ids(const Plan& p) {
+  std::vector<std::string> ids;
+  for (const Config& c : p.configs) ids.push_back(c.config_id);
+  return ids;
+}
+
+TEST(PlanAxes, WithoutAxesTheIdsAreTheQuickExamplesOwn) {
+  Plan p = quick_with({});
+  EXPECT_TRUE(p.axes.empty());
+  ASSERT_EQ(p.variants.size(), 1u);
+  EXPECT_EQ(p.variants[0].suffix, "");
+  EXPECT_EQ(config_ids(p), (std::vector<std::string>{"hill-base", "hill-k300", "hill-k600", "srs-base", "srs-k300", "srs-k600"}));
+  // The task ids hash the configuration id and the displacement, as before axes existed.
+  EXPECT_EQ(find_task(p, "srs-k600", 0.1)->task_id, task_id_for("srs-k600", 0.1));
+}
+
+TEST(PlanAxes, AVariantAxisMakesOneVariantPerValueAndNamesIt) {
+  Plan p = quick_with({"rig.contact.stiffness=[1e7, 2e8]"});
+  ASSERT_EQ(p.variants.size(), 2u);
+  EXPECT_EQ(p.variants[1].suffix, "-contact.stiffness=2e8");
+  ASSERT_EQ(p.levels.size(), 6u);  // 3 levels per variant
+  EXPECT_EQ(p.levels[5].level_id, "k600-contact.stiffness=2e8");
+  EXPECT_EQ(p.levels[5].target_id, "k600");
+  EXPECT_EQ(p.levels[5].variant, 1u);
+  EXPECT_NE(find_config(p, "srs-k600-contact.stiffness=2e8"), nullptr);
+  EXPECT_NE(find_config(p, "hill-base-contact.stiffness=1e7"), nullptr);
+  EXPECT_EQ(p.configs.size(), 12u);
+  EXPECT_EQ(p.tasks.size(), 60u);
+  EXPECT_EQ(swept_values(p, find_config(p, "srs-k600-contact.stiffness=2e8")->axis_values),
+            (std::vector<std::pair<std::string, std::string>>{{"rig.contact.stiffness", "2e8"}}));
+}
+
+TEST(PlanAxes, ALevelAxisAddsLevelsOnTheSameVariant) {
+  Plan p = quick_with({"coactivation.activation_exponent=[2, 3]"});
+  EXPECT_EQ(p.variants.size(), 1u);
+  EXPECT_EQ(p.levels.size(), 6u);
+  EXPECT_EQ(p.levels[3].level_id, "base-activation_exponent=3");
+  EXPECT_EQ(p.configs.size(), 12u);
+}
+
+TEST(PlanAxes, ATaskAxisAddsConfigurationsButNoLevels) {
+  Plan p = quick_with({"perturbation.duration_s=[0.25, 0.5]"});
+  EXPECT_EQ(p.variants.size(), 1u);
+  EXPECT_EQ(p.levels.size(), 3u);
+  ASSERT_EQ(p.configs.size(), 12u);
+  EXPECT_EQ(p.configs[0].config_id, "hill-base-duration_s=0.25");
+  EXPECT_EQ(p.configs[1].config_id, "hill-base-duration_s=0.5");
+  EXPECT_EQ(p.configs[0].level, p.configs[1].level);
+}
+
+TEST(PlanAxes, ThePlanIsTheProductOfAllAxesWithUniqueIds) {
+  Plan p = quick_with({"rig.contact.stiffness=[1e7, 1e8]", "muscles.tendon=[\"compliant\",\"rigid\"]",
+                       "perturbation.duration_s=[0.25,0.5]", "coactivation.min_activation=[0.01, 0.02]"});
+  EXPECT_EQ(p.variants.size(), 4u);
+  EXPECT_EQ(p.levels.size(), 4u * 2u * 3u);
+  EXPECT_EQ(p.configs.size(), 2u * p.levels.size() * 2u);
+  EXPECT_EQ(p.tasks.size(), p.configs.size() * 5u);
+  std::vector<std::string> all_ids = config_ids(p);
+  std::set<std::string> ids(all_ids.begin(), all_ids.end());
+  EXPECT_EQ(ids.size(), p.configs.size());
+  // The axes in key order: coactivation, muscles, perturbation, rig.
+  EXPECT_TRUE(ids.contains("srs-k600-min_activation=0.02-tendon=rigid-duration_s=0.5-contact.stiffness=1e8")) << *ids.begin();
+}
+
+TEST(PlanAxes, AddingAValueKeepsTheOldIds) {
+  Plan small = quick_with({"rig.contact.stiffness=[1e7, 1e8]"});
+  Plan large = quick_with({"rig.contact.stiffness=[1e7, 1e8, 1e9]"});
+  for (const Task& t : small.tasks) {
+    const Task* same = find_task(large, small.configs[t.config].config_id, t.displacement_m);
+    ASSERT_NE(same, nullptr) << small.configs[t.config].config_id;
+    EXPECT_EQ(same->task_id, t.task_id);
+  }
+  EXPECT_EQ(large.tasks.size(), small.tasks.size() * 3 / 2);
+}
+
+TEST(PlanAxes, AValueThatContradictsAnotherAxisIsAnInputError) {
+  // Each value reads with the other axes at their first value: dynamic 0.9 > static 0.85.
+  try {
+    quick_with({"rig.contact.static_friction=[0.85, 1.0]", "rig.contact.dynamic_friction=[0.5, 0.9]"});
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "rig.contact.dynamic_friction");
+    EXPECT_NE(e.problem().find("axis value 0.9"), std::string::npos) << e.problem();
   }
 }
 

@@ -7,3 +7,4 @@ ss_add_test(test_spec_examples SOURCES examples_test.cpp LIBS ss_spec)
 # Runs tests/runner/spec/schema_check.py with Debian's /usr/bin/python3 (python3-jsonschema).
 ss_add_test(test_spec_schema SOURCES schema_test.cpp LIBS ss_spec)
 ss_add_test(test_validate_cli SOURCES validate_cli_test.cpp)
+ss_add_test(test_spec_swept_keys SOURCES swept_keys_test.cpp LIBS ss_spec)

@@ -56,7 +56,10 @@ TEST(Schema, EveryExampleValidates) {
 // The canonical text holds every key the reader knows, so this proves the schema
 // knows them all, with the types the reader writes.
 TEST(Schema, EveryCanonicalTextValidates) {
-  std::vector<SweepSpec> specs{read_spec_text(test::minimal_spec_text(), "minimal.toml"), read_spec_text(test::full_spec_text(), "full.toml")};
+  std::vector<SweepSpec> specs{read_spec_text(test::minimal_spec_text(), "minimal.toml"), read_spec_text(test::full_spec_text(), "full.toml"),
+                               read_spec_text(test::minimal_spec_text(), "axes.toml",
+                                              {"rig.contact.stiffness={start = 1e7, stop = 3e7, step = 1e7}", "muscles.tendon=[\"rigid\", \"compliant\"]",
+                                               "coactivation.max_iterations=[100, 200]", "model.posture_overrides.knee_angle_r=[-10, -20]"})};
   for (const fs::path& example : example_files())
     specs.push_back(read_spec_file(example.string(), {"model.file=" + test::reference_model_file()}));
   for (const SweepSpec& spec : specs) {

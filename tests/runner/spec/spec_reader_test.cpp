@@ -13,19 +13,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kName = "/studies/spec.toml";  // display name only; no file is read
-
-SweepSpec read(const std::string& text, const std::vector<std::string>& overrides = {}) { return read_spec_text(text, kName, overrides); }
-
-InputError read_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    read(text, overrides);
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "the specification was accepted:\n" << text;
-  return InputError({}, "");
-}
+const std::string& kName = test::kSpecName;
+using test::read;
+using test::read_error;
 
 // ------------------------------------------------------------ defaults and fields
 TEST(SpecReader, MinimalSpecTakesEveryDefault) {

@@ -1,11 +1,33 @@
 #pragma once
 // Specification texts the spec tests share: the smallest valid one, and one that
-// sets every key.
-#include <string>
+// sets every key; and how they read them.
+#include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
+#include "core/common/input_error.h"
+#include "runner/spec/spec_reader.h"
 #include "tests/support/test_paths.h"
 
 namespace stancesweep::test {
+
+inline const std::string kSpecName = "/studies/spec.toml";  // display name only; no file is read
+
+inline spec::SweepSpec read(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return spec::read_spec_text(text, kSpecName, overrides);
+}
+
+// The error reading `text` gives; a test failure when it reads.
+inline InputError read_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    read(text, overrides);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "the specification was accepted:\n" << text;
+  return InputError({}, "");
+}
 
 inline std::string reference_model_file() { return reference_model("gait2354_simbody.osim"); }
 

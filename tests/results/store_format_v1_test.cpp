@@ -1,0 +1,62 @@
+// A store written by store format version 1 (tests/data/format_v1.h5, made by
+// the dry physics from tests/data/format_v1.toml) keeps opening and answering
+// queries with the numbers it was written with.
+//
+// Made with: STANCESWEEP_DRY_FAIL_DISPLACEMENTS=0.1 stancesweep run format_v1.toml
+// -o format_v1.h5 --threads 1 --dry-physics, in a folder holding a copy of
+// models/gait2354.osim; the CSV files are that build's `query --format csv` output.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "results/store.h"
+#include "tests/support/test_paths.h"
+
+namespace stancesweep::results {
+namespace {
+
+// A copy, so no test can change the file in the source tree.
+std::string copy_of_v1_store(const std::string& name) {
+  std::string path = test::temp_dir(name) + "/format_v1.h5";
+  std::filesystem::copy_file(test::source_path("tests/data/format_v1.h5"), path);
+  return path;
+}
+
+TEST(StoreFormatV1, OpensWithItsCountsAndProvenance) {
+  Store store = Store::open(copy_of_v1_store("v1-open"), Store::Access::ReadOnly);
+  EXPECT_EQ(store.metadata().format_version, 1);
+  const StudyDefinition& study = store.definition();
+  EXPECT_EQ(study.levels.size(), 2u);
+  EXPECT_EQ(study.configs.size(), 4u);
+  EXPECT_EQ(study.tasks.size(), 12u);
+  EXPECT_EQ(study.provenance.spec_file, "format_v1.toml");
+  EXPECT_EQ(store.level_counts().done, 2u);
+  EXPECT_EQ(store.task_counts().done, 8u);
+  EXPECT_EQ(store.task_counts().failed, 4u);  // displacement 0.1 m failed by design
+  EXPECT_TRUE(study.keep_trajectories);
+}
+
+TEST(StoreFormatV1, QueriesGiveTheTablesItWasWrittenWith) {
+  std::string path = copy_of_v1_store("v1-query");
+  test::CommandResult tasks = test::run_stancesweep(
+      "query '" + path + "' --table tasks --format csv --columns task_id,config_id,displacement,status,time_to_fall,stability_index,fell,"
+                         "integrator_steps,commit_count");
+  ASSERT_EQ(tasks.exit_code, 0) << tasks.err;
+  EXPECT_EQ(tasks.out, test::read_text(test::source_path("tests/data/format_v1_tasks.csv")));
+  test::CommandResult levels =
+      test::run_stancesweep("query '" + path + "' --table levels --format csv --columns level_id,is_base,target_knee_stiffness,status,achieved_hip_stiffness");
+  ASSERT_EQ(levels.exit_code, 0) << levels.err;
+  EXPECT_EQ(levels.out, test::read_text(test::source_path("tests/data/format_v1_levels.csv")));
+}
+
+TEST(StoreFormatV1, TrajectoriesReadBack) {
+  Store store = Store::open(copy_of_v1_store("v1-trajectory"), Store::Access::ReadOnly);
+  const std::vector<TaskRecord> tasks = store.tasks();
+  const TaskRecord& first = tasks.front();
+  simulate::Trajectory t = store.trajectory(first.definition.task_id);
+  ASSERT_GT(t.samples, 1u);
+  EXPECT_EQ(t.time_s.front(), -0.25);  // the perturbation starts at -duration
+}
+
+}  // namespace
+}  // namespace stancesweep::results
