@@ -9,7 +9,9 @@ namespace stancesweep::results::layout {
 
 namespace {
 
-constexpr std::size_t kIdBytes = 64;
+// Ids name every swept key and value (runner/plan/plan.h). Stores written with
+// 64-byte ids read as before: a string column's width is read from the file.
+constexpr std::size_t kIdBytes = 256;
 constexpr std::size_t kModelBytes = 16;
 constexpr std::size_t kStatusBytes = 8;
 constexpr std::size_t kOptStatusBytes = 64;

@@ -309,8 +309,8 @@ TEST(StoreRoundTrip, InconsistentDefinitionsAreInputErrors) {
   orphan.configs[0].level_id = "k999";
   refused(orphan, "k999");
   StudyDefinition long_id = test::make_study();
-  long_id.levels[0].level_id = std::string(65, 'k');
-  refused(long_id, "1 to 64 bytes");
+  long_id.levels[0].level_id = std::string(257, 'k');
+  refused(long_id, "1 to 256 bytes");
   StudyDefinition same_grid_point = test::make_study();
   same_grid_point.tasks[1].displacement_m = same_grid_point.tasks[0].displacement_m;
   refused(same_grid_point, "same displacement");

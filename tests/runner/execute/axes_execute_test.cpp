@@ -84,7 +84,8 @@ TEST(AxesExecute, LevelsAreOptimisedOncePerVariantAndLevel) {
 }
 
 TEST(AxesExecute, TablesAreBitIdenticalOnOneAndTwoThreads) {
-  const std::vector<std::string> axes{"rig.contact.stiffness=[1e7, 1e8]", "coactivation.tolerance=[1e-8, 1e-6]",
+  // Ids longer than 64 bytes: hill-base-min_activation=0.01-duration_s=0.25-contact.stiffness=1e7.
+  const std::vector<std::string> axes{"rig.contact.stiffness=[1e7, 1e8]", "coactivation.min_activation=[0.01, 0.02]",
                                       "perturbation.duration_s=[0.25, 0.5]"};
   ScopedEnvironment env({{"STANCESWEEP_DRY_TASK_COST_US", "200"}});
   std::map<int, std::vector<std::string>> tables;

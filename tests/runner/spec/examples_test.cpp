@@ -46,8 +46,23 @@ TEST(Examples, ThesisIsTheProtocolOfMethodSections5To7) {
   EXPECT_EQ(p.tasks.size(), 714u);
 }
 
+TEST(Examples, SensitivityIsTheQuickStudyOverContactTendonAndDuration) {
+  SweepSpec spec = read_example("sensitivity.toml");
+  ASSERT_EQ(spec.axes.size(), 3u);
+  EXPECT_EQ(spec.axes[0].key, "muscles.tendon");
+  EXPECT_EQ(spec.axes[1].key, "perturbation.duration_s");
+  EXPECT_EQ(spec.axes[2].key, "rig.contact.stiffness");
+  EXPECT_EQ(spec.perturbation.displacements_m.size(), 9u);
+  plan::Plan p = plan::make_plan(spec);
+  EXPECT_EQ(p.variants.size(), 4u);   // contact stiffness x tendon
+  EXPECT_EQ(p.levels.size(), 12u);    // 3 levels per variant; the duration adds none
+  EXPECT_EQ(p.configs.size(), 48u);   // x 2 muscle models x 2 durations
+  EXPECT_EQ(p.tasks.size(), 432u);
+  EXPECT_NE(plan::find_config(p, "srs-k600-tendon=rigid-duration_s=0.5-contact.stiffness=1e8"), nullptr);
+}
+
 TEST(Examples, NameTheBundledModelRelativeToTheirFolder) {
-  for (const char* name : {"quick.toml", "thesis.toml"}) {
+  for (const char* name : {"quick.toml", "thesis.toml", "sensitivity.toml"}) {
     std::string text = test::read_text(test::source_path(std::string("examples/") + name));
     EXPECT_NE(text.find("file = \"../models/gait2354.osim\""), std::string::npos) << name;
   }
