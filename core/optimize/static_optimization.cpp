@@ -163,6 +163,9 @@ void take(LevelSolution& out, const StaticSolution& sol) {
   out.status = sol.polished ? "solved after projection onto the constraints (Ipopt: " + sol.status + ")" : sol.status;
   out.objective = sol.objective;
   out.max_violation = sol.max_violation;
+  out.converged = sol.converged;
+  out.kkt_residual = sol.kkt_residual;
+  out.solver_path = sol.path;
   out.activations = sol.activations;
   out.max_equilibrium_residual_Nm = 0.0;
   out.max_reserve_Nm = 0.0;

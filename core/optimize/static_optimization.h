@@ -76,8 +76,13 @@ struct AchievedStiffness {
 
 struct LevelSolution {
   bool ok = false;            // converged, every row met (to the tolerance), no muscle failure
-  std::string status;         // Ipopt's status; "infeasible target" and the nearest value when not met
+  std::string status;         // "solved", or Ipopt's status; "infeasible target" and the nearest value when not met
   std::string message;        // why it is not ok, for people
+  // A verified local optimum (StaticSolution::converged) of the program whose
+  // activations are reported: for an infeasible target, of the nearest-value program.
+  bool converged = false;
+  double kkt_residual = 0.0;  // check_kkt's (objective units per unit activation)
+  std::string solver_path;    // StaticSolution::path
   int iterations = 0;
   double objective = 0.0;
   double max_violation = 0.0;       // largest equilibrium or target violation (N m, N m/rad)

@@ -73,17 +73,65 @@ struct SolverOptions {
   double tolerance = 1e-8;             // Ipopt tol (scaled optimality error)
   double acceptable_tolerance = 1e-5;  // Ipopt acceptable_tol: stop after 5 such iterations
   double constraint_tolerance = 1e-10; // Ipopt constr_viol_tol and acceptable_constr_viol_tol (N m, N m/rad)
-  int max_iterations = 1000;
+  int max_iterations = 1000;  // per Ipopt run
+  // With the active-set phase: the first Ipopt run on the whole box stops
+  // after at most this many iterations (it cannot converge where muscles sit
+  // at a kink; the active-set phase finishes from its iterate, so the answer
+  // does not depend on where it stopped).
+  int interior_point_budget = 200;
   std::string mu_strategy = "adaptive";  // Ipopt mu_strategy
   double start_activation = 0.1;         // every free muscle's starting point (clamped to its bounds)
   bool polish = true;  // when Ipopt stops short, project its last iterate onto the rows
+  // Finish every solve with the active-set Newton method on the muscles' smooth
+  // pieces (see solve); off: Ipopt's answer as it stands (for comparisons).
+  bool active_set = true;
+  // Largest KKT residual (objective units per unit activation, one-sided at
+  // bounds and kinks) of a solution that counts as a verified local optimum.
+  double kkt_tolerance = 1e-8;
   std::string derivative_test;  // Ipopt derivative_test ("first-order", "second-order"), printed; for tests
 };
 
+// Where a free muscle sits in the solution: strictly inside one smooth piece,
+// at an activation bound, or at a kink between two pieces.
+enum class MusclePosition { Interior, LowerBound, UpperBound, Kink };
+
+// The stationarity of a point, checked with one-sided derivatives where a
+// muscle sits at a bound or a kink: multipliers fitted to the muscles strictly
+// inside their pieces (least squares; the given ones when those muscles do not
+// determine them), then the largest violation of
+//   interior:     dL/da_i = 0
+//   lower bound:  dL/da_i (from above) >= 0
+//   upper bound:  dL/da_i (from below) <= 0
+//   kink:         dL/da_i (from below) <= 0 <= dL/da_i (from above)
+// with L = objective + sum_j lambda_j row_j (Ipopt's sign), and the reserves'
+// 2 w x_j + lambda_j = 0.
+struct KktCheck {
+  double residual = 0.0;            // largest violation (objective units per unit activation)
+  double max_violation = 0.0;       // largest |row_j + x_j - target_j| over hard rows
+  std::vector<double> multipliers;  // lambda_j per row (0 for soft rows)
+  std::vector<MusclePosition> position;  // per muscle (Interior for fixed muscles)
+};
+KktCheck check_kkt(const StaticProblem& problem, const std::vector<double>& activations,
+                   const std::vector<double>& reserves, const std::vector<double>& multipliers);
+
+// The activations in (lower, upper) at which a free muscle's force or stiffness
+// is not twice differentiable, at its fixed path length: where the tendon
+// leaves the Thelen toe region (normalised force 0.33: the tendon stiffness's
+// slope jumps) and where the fibre passes its optimal length (the passive
+// force starts). Sorted; none with a rigid tendon (the fibre length does not
+// depend on the activation).
+std::vector<double> kink_activations(const StaticProblem& problem, std::size_t muscle);
+
 struct StaticSolution {
+  // A verified local optimum: the KKT residual within the tolerance, every hard
+  // row met to the constraint tolerance, every muscle in equilibrium.
   bool converged = false;
-  std::string status;       // Ipopt's return status, in words
-  int iterations = 0;
+  std::string status;       // "solved", or Ipopt's return status in words
+  std::string path;         // how the solution was found (docs/optimisation.md)
+  int iterations = 0;       // Ipopt iterations, every solve included
+  double kkt_residual = 0.0;  // check_kkt's, NaN when not computed
+  std::vector<double> multipliers;  // per row, Ipopt's sign (d objective / d target_j = -lambda_j); 0 for soft rows
+  std::vector<MusclePosition> position;  // per muscle
   double objective = 0.0;   // sum a^p over free muscles (reserve and soft terms excluded)
   std::vector<double> activations;  // every muscle
   std::vector<double> reserves;     // one per row (zero for rows without one)
@@ -92,8 +140,9 @@ struct StaticSolution {
   double max_violation = 0.0;       // largest |row_j + x_j - target_j| over hard rows
   double wall_time_s = 0.0;
   std::vector<std::string> failures;
-  // Ipopt stopped short (see status) and its last iterate was projected onto
-  // the rows: feasible to the tolerance, optimal only to where Ipopt stopped.
+  // Not verified: Ipopt stopped short (see status), the active-set method did
+  // not finish, and Ipopt's last iterate was projected onto the rows: feasible
+  // to the tolerance, optimal only to where Ipopt stopped.
   bool polished = false;
 };
 
