@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/input_error.h"
@@ -159,6 +160,29 @@ StaticSolution extreme(const StaticProblem& p, const std::vector<int>& rows, dou
   return solve(q, s.solver);
 }
 
+constexpr double kToeEndForce = 0.33;  // Thelen 2003: normalised force at the end of the toe region
+
+// Muscle and row diagnostics of `sol`, a solution of `p` with the rows
+// `in_objective` moved into the objective (an infeasible target's range solve).
+void diagnose(LevelSolution& out, const StaticProblem& p, const StaticSolution& sol, const std::vector<int>& in_objective) {
+  out.muscles.assign(p.muscles.size(), {});
+  out.muscles_at_bounds = 0;
+  for (std::size_t i = 0; i < p.muscles.size() && i < sol.forces_N.size(); ++i) {
+    MuscleDiagnostics& d = out.muscles[i];
+    if (i < sol.position.size()) d.position = sol.position[i];
+    d.normalised_tendon_force = sol.forces_N[i] / p.muscles[i].parameters->max_isometric_force;
+    d.near_toe_end = std::abs(d.normalised_tendon_force - kToeEndForce) <= 0.01 * kToeEndForce;
+    if (d.position == MusclePosition::LowerBound || d.position == MusclePosition::UpperBound) ++out.muscles_at_bounds;
+  }
+  out.constraints.clear();
+  for (std::size_t j = 0; j < p.rows.size() && j < sol.row_value.size(); ++j) {
+    const ProblemRow& r = p.rows[j];
+    const double lambda = j < sol.multipliers.size() ? sol.multipliers[j] : NaN;
+    const bool soft = std::find(in_objective.begin(), in_objective.end(), int(j)) != in_objective.end();
+    out.constraints.push_back({r.name, sol.row_value[j], r.target, soft ? NaN : -lambda});
+  }
+}
+
 void take(LevelSolution& out, const StaticSolution& sol) {
   out.status = sol.polished ? "solved after projection onto the constraints (Ipopt: " + sol.status + ")" : sol.status;
   out.objective = sol.objective;
@@ -236,6 +260,7 @@ LevelSolution run(const model::Model& model, const StaticPosture& posture, Stati
     }
   }
   if (out.activations.empty()) return out;
+  diagnose(out, p, sol, nearest ? target_rows : std::vector<int>{});
   out.forces_N = sol.forces_N;  // the forces don't depend on the rows: the same for a range solve
   for (std::size_t i = 0; i < p.muscles.size(); ++i)
     if (p.muscles[i].free) out.max_activation = std::max(out.max_activation, out.activations[i]);

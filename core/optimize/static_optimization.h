@@ -74,6 +74,24 @@ struct AchievedStiffness {
   double hill_Nm_per_rad = 0.0;
 };
 
+// One muscle in a level's solution.
+struct MuscleDiagnostics {
+  MusclePosition position = MusclePosition::Interior;  // free muscles; Interior for a fixed one
+  double normalised_tendon_force = 0.0;                // F / F_max at the posture
+  bool near_toe_end = false;  // within 1 % of the end of the Thelen toe region (normalised force 0.33)
+};
+
+// One row (equilibrium or stiffness) of the program whose activations are reported.
+struct ConstraintDiagnostics {
+  std::string name;     // e.g. "equilibrium knee_angle_r", "stiffness knee_angle_r"
+  double value = 0.0;   // at the solution (reserve included)
+  double target = 0.0;
+  // d objective / d target (= -lambda): the price of one more unit of the row's
+  // target, in objective units per N m or per N m/rad; NaN for a row moved into
+  // the objective (an infeasible target's range solve).
+  double price = 0.0;
+};
+
 struct LevelSolution {
   bool ok = false;            // converged, every row met (to the tolerance), no muscle failure
   std::string status;         // "solved", or Ipopt's status; "infeasible target" and the nearest value when not met
@@ -83,6 +101,9 @@ struct LevelSolution {
   bool converged = false;
   double kkt_residual = 0.0;  // check_kkt's (objective units per unit activation)
   std::string solver_path;    // StaticSolution::path
+  int muscles_at_bounds = 0;  // free muscles at their lower or upper activation bound
+  std::vector<MuscleDiagnostics> muscles;        // per muscle, model order
+  std::vector<ConstraintDiagnostics> constraints;
   int iterations = 0;
   double objective = 0.0;
   double max_violation = 0.0;       // largest equilibrium or target violation (N m, N m/rad)

@@ -117,6 +117,61 @@ TEST(StaticOptimizationConvergence, IpoptAloneStopsShortOfTheOptimumAtAKink) {
   EXPECT_GT(old.objective, verified.objective);
 }
 
+const ConstraintDiagnostics& row_named(const LevelSolution& level, const std::string& name) {
+  for (const ConstraintDiagnostics& c : level.constraints)
+    if (c.name == name) return c;
+  throw std::out_of_range(name);
+}
+
+// Every level says which muscles sit at bounds or kinks, every muscle's
+// normalised tendon force, and each row's price; the knee rows' prices are the
+// objective's slope in the target (central difference over +-0.5 Nm/rad: its
+// error, ~0.25 d3f/dk3 ~ 1e-9, and the solutions' ~1e-12 are far below the 1e-4
+// relative allowed), also at k800, where muscles are held at a kink.
+TEST(StaticOptimizationConvergence, DiagnosticsGiveBoundsKinksTendonForcesAndPrices) {
+  const std::vector<LevelSolution>& levels = thesis_levels();
+  const model::Model& m = stance_muscles();
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const LevelSolution& level = levels[l];
+    ASSERT_EQ(level.muscles.size(), m.muscles.size());
+    EXPECT_EQ(level.constraints.size(), 15u + (l > 0 ? 2u : 0u)) << label(l);
+    int at_bounds = 0, near_toe = 0;
+    for (std::size_t i = 0; i < m.muscles.size(); ++i) {
+      const MuscleDiagnostics& d = level.muscles[i];
+      EXPECT_NEAR(d.normalised_tendon_force, level.forces_N[i] / m.muscles[i].thelen.max_isometric_force, 1e-15);
+      EXPECT_EQ(d.near_toe_end, std::abs(d.normalised_tendon_force - 0.33) <= 0.0033);
+      const bool at_bound = d.position == MusclePosition::LowerBound || d.position == MusclePosition::UpperBound;
+      at_bounds += at_bound;
+      near_toe += d.near_toe_end;
+      if (d.position == MusclePosition::LowerBound) {  // held there, or degenerate and within 1e-9 of it
+        EXPECT_NEAR(level.activations[i], m.muscles[i].thelen.minimum_activation, 1e-9) << m.muscles[i].name;
+      }
+    }
+    EXPECT_EQ(level.muscles_at_bounds, at_bounds) << label(l);
+    EXPECT_GT(at_bounds, 0) << label(l);
+    std::cout << label(l) << ": " << at_bounds << " muscles at bounds, " << near_toe << " near the toe end";
+    for (std::size_t i = 0; i < m.muscles.size(); ++i)
+      if (level.muscles[i].position == MusclePosition::Kink)
+        std::cout << ", " << m.muscles[i].name << " at a kink (F/Fmax " << level.muscles[i].normalised_tendon_force << ")";
+    if (l > 0)
+      std::cout << ", knee prices " << row_named(level, "stiffness knee_angle_r").price << " / "
+                << row_named(level, "stiffness knee_angle_l").price << " per Nm/rad";
+    std::cout << "\n";
+  }
+  for (double k : {300.0, 800.0}) {
+    const LevelSolution& level = levels[std::size_t((k - 150) / 50) + 1];
+    const double price = row_named(level, "stiffness knee_angle_r").price + row_named(level, "stiffness knee_angle_l").price;
+    const OptimisationSettings s;
+    const LevelSolution up = optimise_level(stance_muscles(), stance().posture, StiffnessTarget{knees(), k + 0.5}, s);
+    const LevelSolution down = optimise_level(stance_muscles(), stance().posture, StiffnessTarget{knees(), k - 0.5}, s);
+    ASSERT_TRUE(up.converged && down.converged);
+    const double slope = up.objective - down.objective;
+    std::cout << "k" << k << ": price of both knee rows " << price << ", objective slope " << slope << "\n";
+    EXPECT_GT(price, 0.0);
+    EXPECT_NEAR(price, slope, 1e-4 * std::abs(slope));
+  }
+}
+
 // Where a kink is, the tendon carries exactly the toe region's end force
 // (0.33 F_max; to 1e-9 relative, the fibre equilibrium's accuracy).
 TEST(StaticOptimizationConvergence, KinksSitAtTheToeEndOrTheOptimalFibreLength) {
