@@ -308,3 +308,71 @@ TEST(StaticOptimization, ConcurrentSolvesEqualSerialOnes) {
 
 }  // namespace
 }  // namespace stancesweep::optimize
+
+namespace stancesweep::optimize {
+namespace {
+
+using namespace fixture;
+
+// What freezes the ankle from k450 on (docs/optimisation.md, "What shapes the
+// co-activation pattern"): gait2354 has no evertor, so the muscles' subtalar
+// torque, fixed by the posture, pins the ankle muscles once soleus and
+// tib_post rest at their lower bound. Without the subtalar equilibrium rows
+// the ankle is no longer frozen.
+TEST(StaticOptimization, TheFrozenAnkleComesFromTheSubtalarEquilibrium) {
+  const Stance& st = stance();
+  const model::Model& m = stance_muscles();
+  const int subtalar = *m.find_coordinate("subtalar_angle_r");
+  std::size_t row = 0;
+  while (st.posture.equilibrium_coordinates[row] != subtalar) ++row;
+  // Every muscle with a subtalar moment arm (beyond 1e-6 m) inverts: no evertor.
+  int spanning = 0;
+  for (std::size_t i = 0; i < m.muscles.size(); ++i) {
+    const double r = st.posture.moment_arm_m[row][i];
+    if (std::abs(r) <= 1e-6) continue;
+    ++spanning;
+    std::cout << m.muscles[i].name << ": subtalar moment arm " << r << " m\n";
+    EXPECT_GT(r, 0.0) << m.muscles[i].name;
+  }
+  EXPECT_EQ(spanning, 4);
+  std::cout << "muscles' subtalar torque needed: " << -st.posture.other_forces[row] << " N m\n";
+  auto activation = [&](const LevelSolution& l, const char* name) { return l.activations[*m.find_muscle(name)]; };
+  auto ankle = [&](const LevelSolution& l) -> double {
+    for (const AchievedStiffness& a : l.stiffness)
+      if (a.name == "ankle_angle_r") return a.srs_Nm_per_rad;
+    return NAN;
+  };
+  // Without the two subtalar rows.
+  StaticPosture free_subtalar = st.posture;
+  for (const char* name : {"subtalar_angle_l", "subtalar_angle_r"}) {
+    const int c = *m.find_coordinate(name);
+    std::size_t k = 0;
+    while (free_subtalar.equilibrium_coordinates[k] != c) ++k;
+    free_subtalar.equilibrium_coordinates.erase(free_subtalar.equilibrium_coordinates.begin() + long(k));
+    free_subtalar.moment_arm_m.erase(free_subtalar.moment_arm_m.begin() + long(k));
+    free_subtalar.other_forces.erase(free_subtalar.other_forces.begin() + long(k));
+  }
+  const OptimisationSettings s;
+  std::vector<double> with_row, without_row;
+  for (double k : {450.0, 600.0, 750.0, 900.0}) {
+    const LevelSolution a = optimise_level(m, st.posture, StiffnessTarget{knees(), k}, s);
+    const LevelSolution b = optimise_level(m, free_subtalar, StiffnessTarget{knees(), k}, s);
+    ASSERT_TRUE(a.converged && b.converged) << k;
+    std::cout << "k" << k << ": ankle SRS " << ankle(a) << " (without the subtalar rows " << ankle(b)
+              << "), soleus " << activation(a, "soleus_r") << ", tib_post " << activation(a, "tib_post_r") << ", tib_ant "
+              << activation(a, "tib_ant_r") << ", med_gas " << activation(a, "med_gas_r") << "\n";
+    // Soleus and tib_post at their minimum; the ankle muscles' activations then
+    // equal at every level (to 1e-9: the solutions' accuracy, with margin).
+    EXPECT_NEAR(activation(a, "soleus_r"), m.muscles[*m.find_muscle("soleus_r")].thelen.minimum_activation, 1e-9);
+    EXPECT_NEAR(activation(a, "tib_post_r"), m.muscles[*m.find_muscle("tib_post_r")].thelen.minimum_activation, 1e-9);
+    with_row.push_back(ankle(a));
+    without_row.push_back(ankle(b));
+  }
+  for (std::size_t l = 1; l < with_row.size(); ++l) {
+    EXPECT_NEAR(with_row[l], with_row[0], 1e-6);           // frozen
+    EXPECT_GT(without_row[l], without_row[l - 1] + 1.0);   // rises with the knee target
+  }
+}
+
+}  // namespace
+}  // namespace stancesweep::optimize
