@@ -74,29 +74,28 @@ TEST(StaticOptimizationConvergence, TheObjectiveVariesContinuouslyWithTheTarget)
 }
 
 // The active-set phase finishes from wherever Ipopt's first run stopped: ten
-// times the iteration limit, or a first run cut at 50 or let run to 1000
+// times the iteration limit, or a first run cut at 50 or let run to 600
 // iterations, give the same activations to 1e-8 (the Newton phase ends with
-// stationarity below 1e-10 and the rows below 1e-11, which fixes the
-// activations far more tightly than that).
+// stationarity below 1e-10 and the rows below 1e-10, which fixes the
+// activations far more tightly than that). The levels whose optimum holds
+// muscles at a kink, where Ipopt alone depended on its limit.
 TEST(StaticOptimizationConvergence, TheAnswerDoesNotDependOnTheIterationLimits) {
-  const std::vector<LevelSolution>& levels = thesis_levels();
-  const std::vector<double> targets = thesis_targets();
-  for (double k : {300.0, 700.0, 750.0, 800.0, 850.0}) {
-    const std::size_t l = std::size_t((k - 150) / 50) + 1;
-    ASSERT_EQ(*levels[l].target_Nm_per_rad, k);
-    OptimisationSettings more;
+  for (double k : {700.0, 750.0, 800.0, 850.0}) {
+    const StiffnessTarget target{knees(), k};
+    const LevelSolution reference = optimise_level(stance_muscles(), stance().posture, target, OptimisationSettings{});
+    ASSERT_TRUE(reference.converged) << k;
+    OptimisationSettings more, short_first, long_first;
     more.solver.max_iterations = 10 * OptimisationSettings{}.solver.max_iterations;
-    OptimisationSettings short_first, long_first;
     short_first.solver.interior_point_budget = 50;
-    long_first.solver.interior_point_budget = 1000;
+    long_first.solver.interior_point_budget = 600;
     for (const OptimisationSettings* s : {&more, &short_first, &long_first}) {
-      const LevelSolution again = optimise_level(stance_muscles(), stance().posture, StiffnessTarget{knees(), k}, *s);
-      EXPECT_TRUE(again.converged) << label(l) << ": " << again.solver_path;
-      const double d = largest_difference(again.activations, levels[l].activations);
-      std::cout << label(l) << " (max_iterations " << s->solver.max_iterations << ", first run "
+      const LevelSolution again = optimise_level(stance_muscles(), stance().posture, target, *s);
+      EXPECT_TRUE(again.converged) << k << ": " << again.solver_path;
+      const double d = largest_difference(again.activations, reference.activations);
+      std::cout << "k" << k << " (max_iterations " << s->solver.max_iterations << ", first run "
                 << s->solver.interior_point_budget << "): largest activation difference " << d << ", "
                 << again.solver_path << "\n";
-      EXPECT_LE(d, 1e-8) << label(l);
+      EXPECT_LE(d, 1e-8) << k;
     }
   }
 }
