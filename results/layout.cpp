@@ -22,6 +22,10 @@ constexpr ColumnSpec text(std::string_view name, R role, std::size_t bytes) { re
 constexpr ColumnSpec real(std::string_view name, R role) { return {name, K::Float64, role}; }
 constexpr ColumnSpec integer(std::string_view name, R role) { return {name, K::Int64, role}; }
 constexpr ColumnSpec flag(std::string_view name, R role) { return {name, K::Bool, role}; }
+constexpr ColumnSpec added(ColumnSpec c) {
+  c.optional = true;
+  return c;
+}
 constexpr ColumnSpec status() { return {"status", K::String, R::Commit, kStatusBytes, kPending}; }
 
 constexpr std::array kConfigColumns{
@@ -45,6 +49,9 @@ constexpr std::array kLevelColumns{
     integer("iterations", R::Result),
     real("objective", R::Result),
     real("max_constraint_violation", R::Result),
+    added(real("kkt_residual", R::Result)),
+    added(flag("converged", R::Result)),
+    added(integer("muscles_at_bounds", R::Result)),
     real("opt_wall_time", R::Result),
     text("error", R::Result, kErrorBytes),
     integer("commit_count", R::Commit),

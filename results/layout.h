@@ -48,6 +48,9 @@ struct ColumnSpec {
   ColumnRole role;
   std::size_t string_bytes = 0;       // String columns: fixed width on disk
   std::string_view string_fill = {};  // String columns: the value of a pending row
+  // Added to the format after stores of it were written: a store without the
+  // column opens with its pending fill (NaN, 0, false) and commits skip it.
+  bool optional = false;
 };
 
 struct TableSpec {

@@ -182,6 +182,9 @@ void put_level_result(Table& t, std::size_t row, const LevelResult& r) {
   t.ints("iterations")[row] = r.iterations;
   t.doubles("objective")[row] = r.objective;
   t.doubles("max_constraint_violation")[row] = r.max_constraint_violation;
+  t.doubles("kkt_residual")[row] = r.kkt_residual;
+  t.ints("converged")[row] = r.converged;
+  t.ints("muscles_at_bounds")[row] = r.muscles_at_bounds;
   t.doubles("opt_wall_time")[row] = r.wall_time_s;
   t.strings("error")[row] = r.error;
 }
@@ -221,6 +224,9 @@ LevelRecord level_record(const StoreContents& c, std::size_t row) {
   r.iterations = t.ints("iterations")[row];
   r.objective = t.doubles("objective")[row];
   r.max_constraint_violation = t.doubles("max_constraint_violation")[row];
+  r.kkt_residual = t.doubles("kkt_residual")[row];
+  r.converged = t.ints("converged")[row] != 0;
+  r.muscles_at_bounds = t.ints("muscles_at_bounds")[row];
   r.max_activation = t.doubles("max_activation")[row];
   r.achieved_srs = {t.doubles("achieved_hip_stiffness")[row], t.doubles("achieved_knee_stiffness")[row],
                     t.doubles("achieved_ankle_stiffness")[row]};

@@ -98,7 +98,12 @@ void write_column(hid_t dataset, const std::vector<hsize_t>& rows, const Column&
 
 void StoreFile::write_rows(const std::string& group, std::span<const std::size_t> rows, const Table& values) {
   std::vector<hsize_t> offsets(rows.begin(), rows.end());
-  for (const Column& column : values.columns()) write_column(dataset(group + "/" + column.name), offsets, column);
+  for (const Column& column : values.columns()) {
+    // Only an optional column can be missing (the others are checked when the
+    // store opens): a store written before it existed does not get it.
+    if (!h5::has_object(file_.get(), group + "/" + column.name)) continue;
+    write_column(dataset(group + "/" + column.name), offsets, column);
+  }
 }
 
 void StoreFile::sync() {

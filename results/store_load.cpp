@@ -107,7 +107,11 @@ std::size_t row_count(StoreFile& file, const layout::TableSpec& spec) {
 
 Table read_table(StoreFile& file, const layout::TableSpec& spec, std::size_t rows) {
   Table table = layout::make_table(spec, rows);
-  for (const std::string& name : table.column_names()) read_column(file, fmt::format("{}/{}", spec.name, name), table.column(name));
+  for (const std::string& name : table.column_names()) {
+    const std::string path = fmt::format("{}/{}", spec.name, name);
+    if (layout::column_spec(spec, name).optional && !h5::has_object(file.root(), path)) continue;  // keeps its fill
+    read_column(file, path, table.column(name));
+  }
   return table;
 }
 

@@ -72,6 +72,9 @@ struct LevelResult {
   std::int64_t iterations = 0;
   double objective = kNotANumber;
   double max_constraint_violation = kNotANumber;
+  double kkt_residual = kNotANumber;  // one-sided KKT residual (docs/optimisation.md)
+  bool converged = false;             // a verified local optimum
+  std::int64_t muscles_at_bounds = 0;
   double max_activation = kNotANumber;
   JointStiffness achieved_srs;   // SRS estimate (method.md section 4)
   JointStiffness achieved_hill;  // Hill muscle stiffness

@@ -3,6 +3,7 @@
 // core/. The runner sees only this interface, so it can be exercised with a
 // trivial physics (make_dry_physics) in tests and benchmarks.
 #include <atomic>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -21,6 +22,9 @@ struct LevelOutcome {
   int iterations = 0;
   double objective = 0.0;
   double max_constraint_violation = 0.0;
+  double kkt_residual = std::numeric_limits<double>::quiet_NaN();  // one-sided KKT residual of the solution (docs/optimisation.md)
+  bool converged = false;      // a verified local optimum
+  int muscles_at_bounds = 0;   // free muscles at an activation bound
   double max_activation = 0.0;
   // Achieved flexion stiffness (Nm/rad, mean of both legs) with SRS and Hill muscle stiffness.
   double hip_stiffness_srs = 0.0, knee_stiffness_srs = 0.0, ankle_stiffness_srs = 0.0;

@@ -221,6 +221,9 @@ LevelOutcome StancePhysics::level_outcome(const optimize::LevelSolution& sol) co
   out.iterations = sol.iterations;
   out.objective = sol.objective;
   out.max_constraint_violation = sol.max_violation;
+  out.kkt_residual = sol.kkt_residual;
+  out.converged = sol.converged;
+  out.muscles_at_bounds = sol.muscles_at_bounds;
   out.max_activation = sol.max_activation;
   const JointMeans hip = joint_means(sol.stiffness, joint_coordinates_[0]);
   const JointMeans knee = joint_means(sol.stiffness, joint_coordinates_[1]);

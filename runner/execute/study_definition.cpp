@@ -58,6 +58,9 @@ results::LevelResult to_level_result(const plan::Level& level, const runner::Lev
   r.iterations = outcome.iterations;
   r.objective = outcome.objective;
   r.max_constraint_violation = outcome.max_constraint_violation;
+  r.kkt_residual = outcome.kkt_residual;
+  r.converged = outcome.converged;
+  r.muscles_at_bounds = outcome.muscles_at_bounds;
   r.max_activation = outcome.max_activation;
   r.achieved_srs = {outcome.hip_stiffness_srs, outcome.knee_stiffness_srs, outcome.ankle_stiffness_srs};
   r.achieved_hill = {outcome.hip_stiffness_hill, outcome.knee_stiffness_hill, outcome.ankle_stiffness_hill};
@@ -75,6 +78,9 @@ runner::LevelOutcome to_level_outcome(const results::LevelResult& r) {
   o.iterations = static_cast<int>(r.iterations);
   o.objective = r.objective;
   o.max_constraint_violation = r.max_constraint_violation;
+  o.kkt_residual = r.kkt_residual;
+  o.converged = r.converged;
+  o.muscles_at_bounds = static_cast<int>(r.muscles_at_bounds);
   o.max_activation = r.max_activation;
   o.hip_stiffness_srs = r.achieved_srs.hip_Nm_per_rad;
   o.knee_stiffness_srs = r.achieved_srs.knee_Nm_per_rad;

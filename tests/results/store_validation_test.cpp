@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -114,6 +115,45 @@ TEST(StoreValidation, AMissingDatasetIsNamed) {
   GoodStore g = good_store("missing-dataset");
   edit_with_hdf5(g.path, [](hid_t file) { H5Ldelete(file, "trajectories/cop", H5P_DEFAULT); });
   expect_refused(g.path, "/trajectories/cop: missing dataset");
+}
+
+// A store written before the levels table's optional columns (kkt_residual,
+// converged, muscles_at_bounds) opens with their fill, takes commits without
+// them, and keeps its other results.
+TEST(StoreValidation, AStoreWithoutTheOptionalLevelColumnsOpensAndTakesCommits) {
+  GoodStore g = good_store("optional-columns");
+  edit_with_hdf5(g.path, [](hid_t file) {
+    for (const char* name : {"levels/kkt_residual", "levels/converged", "levels/muscles_at_bounds"})
+      EXPECT_GE(H5Ldelete(file, name, H5P_DEFAULT), 0) << name;
+  });
+  std::vector<LevelResult> results = test::results_for_levels(g.study);
+  for (LevelResult& r : results) {
+    r.kkt_residual = 1e-12;
+    r.converged = true;
+    r.muscles_at_bounds = 7;
+  }
+  {
+    Store store = Store::open(g.path, Store::Access::ReadWrite);
+    store.commit_levels(results);
+  }
+  const Store store = Store::open(g.path, Store::Access::ReadOnly);
+  for (const LevelRecord& level : store.levels()) {
+    EXPECT_NE(level.state.status, RowStatus::Pending);  // committed (done or failed, as the fixture's results say)
+    EXPECT_TRUE(std::isnan(level.result.kkt_residual));
+    EXPECT_FALSE(level.result.converged);
+    EXPECT_EQ(level.result.muscles_at_bounds, 0);
+  }
+  // A store that has them keeps what was committed.
+  GoodStore fresh = good_store("optional-columns-present");
+  {
+    Store writer = Store::open(fresh.path, Store::Access::ReadWrite);
+    writer.commit_levels(results);
+  }
+  for (const LevelRecord& level : Store::open(fresh.path, Store::Access::ReadOnly).levels()) {
+    EXPECT_EQ(level.result.kkt_residual, 1e-12);
+    EXPECT_TRUE(level.result.converged);
+    EXPECT_EQ(level.result.muscles_at_bounds, 7);
+  }
 }
 
 TEST(StoreValidation, AnImpossibleStatusIsNamedWithItsRow) {
