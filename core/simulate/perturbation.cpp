@@ -175,6 +175,10 @@ PerturbationOutcome simulate_perturbation(const StanceModel& model, const State&
     integ->setAccuracy(settings.accuracy);
     integ->setMaximumStepSize(settings.max_step_s);
     integ->setFinalTime(settings.t_end_s);
+    // stepTo returns after every internal step, so the cancel flag, the clock and
+    // the state are checked there too: an integration that crawls through one
+    // report interval stays stoppable. The steps themselves are the same.
+    integ->setReturnEveryInternalStep(true);
     integ->initialize(initial);
     if (settings.record_trajectory) recorder.record(integ->getState());
     for (long k = 1;; ++k) {

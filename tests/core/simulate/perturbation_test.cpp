@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <thread>
 
 #include "core/common/smooth_step.h"
@@ -106,6 +107,44 @@ TEST(Perturbation, ABlowUpIsAFailedOutcomeWithItsReason) {
   PerturbationOutcome cancelled = simulate_perturbation(f.model, initial_state(f.model, f.ic, 0.2), f.integration, cancel);
   EXPECT_FALSE(cancelled.ok);
   EXPECT_EQ(cancelled.error, "cancelled");
+}
+
+// An integration that crawls: so tight an accuracy that the steps shrink towards
+// the resolution of the clock, and one output interval covering the whole run, so
+// stepTo would not return before the end. The checks run after every step.
+IntegrationSettings crawling(const IntegrationSettings& base) {
+  IntegrationSettings s = base;
+  s.accuracy = 1e-15;
+  s.output_rate_Hz = 0.1;
+  s.t_end_s = 2.0;
+  return s;
+}
+
+TEST(Perturbation, AStalledIntegrationFailsAtItsWallClockLimit) {
+  const Fixture& f = fixture();
+  IntegrationSettings s = crawling(f.integration);
+  s.wall_clock_limit_s = 1.0;
+  PerturbationOutcome out = f.run(0.2, s);
+  EXPECT_FALSE(out.ok);
+  EXPECT_NE(out.error.find("wall-clock limit of 1 s exceeded"), std::string::npos) << out.error;
+  // Its limit plus at most a second; 10 s of margin for a loaded test machine (not a timing test).
+  EXPECT_LT(out.wall_time_s, s.wall_clock_limit_s + 10.0);
+  EXPECT_GT(out.steps, 0);
+}
+
+TEST(Perturbation, AStalledIntegrationStopsWhenCancelled) {
+  const Fixture& f = fixture();
+  IntegrationSettings s = crawling(f.integration);
+  std::atomic<bool> cancel{false};
+  std::thread signal([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    cancel = true;
+  });
+  PerturbationOutcome out = simulate_perturbation(f.model, initial_state(f.model, f.ic, 0.2), s, cancel);
+  signal.join();
+  EXPECT_FALSE(out.ok);
+  EXPECT_EQ(out.error, "cancelled");
+  EXPECT_LT(out.wall_time_s, 0.3 + 10.0);  // within a step of the flag; margin as above
 }
 
 }  // namespace
