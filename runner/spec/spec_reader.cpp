@@ -4,10 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "core/common/input_error.h"
 #include "runner/spec/canonical_toml.h"
+#include "runner/spec/input_limits.h"
 #include "runner/spec/overrides.h"
 #include "runner/spec/sha256.h"
 #include "runner/spec/spec_sections.h"
@@ -50,6 +50,8 @@ void read_sections(const toml::table& root_table, const std::string& display_nam
 }  // namespace
 
 SweepSpec read_spec_text(const std::string& text, const std::string& display_name, const std::vector<std::string>& overrides) {
+  check_spec_text(text, display_name);
+  for (const std::string& o : overrides) check_override_text(o);
   toml::table root = parse_toml(text, display_name);
   apply_overrides(root, overrides);
   SweepSpec spec;
@@ -65,9 +67,13 @@ SweepSpec read_spec_text(const std::string& text, const std::string& display_nam
 SweepSpec read_spec_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, ""}, "cannot read the specification file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return read_spec_text(text.str(), path, overrides);
+  // One byte more than a specification may have is enough to refuse a larger one
+  // (or an endless file such as /dev/zero) without reading it all.
+  std::string text(kMaxSpecBytes + 1, '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  text.resize(std::size_t(in.gcount()));
+  if (in.bad()) throw InputError({path, 0, ""}, "cannot read the specification file");
+  return read_spec_text(text, path, overrides);
 }
 
 }  // namespace stancesweep::spec

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "runner/spec/input_limits.h"
+
 namespace stancesweep::spec {
 
 namespace fs = std::filesystem;
@@ -27,12 +29,12 @@ Enum enum_choice(Fields& f, std::string_view key, Enum fallback, const std::arra
   return from_name(all, f.choice(key, to_string(fallback), names_of(all)));
 }
 
-NumberRule at_least(double bound) { return {"", std::nullopt, bound, std::nullopt}; }
 NumberRule in_zero_to_one() { return {"", std::nullopt, 0.0, 1.0}; }     // [0, 1)
-NumberRule inside_zero_to_one() { return {"", 0.0, std::nullopt, 1.0}; }  // (0, 1)
 
 // ------------------------------------------------------------------ [model]
 std::string resolve_model_file(Fields& f, const std::string& file, const fs::path& spec_folder) {
+  // The file system would silently cut the path at a NUL.
+  if (file.find('\0') != std::string::npos) f.fail("file", "the path contains a NUL character");
   // An absolute `file` replaces the folder in operator/.
   fs::path path = fs::absolute(spec_folder / file).lexically_normal();
   std::error_code ec;
@@ -45,8 +47,8 @@ std::string resolve_model_file(Fields& f, const std::string& file, const fs::pat
 // ------------------------------------------------------------------ [rig]
 PlatformSection read_platform(Fields f) {
   PlatformSection p;
-  p.size_m = f.number("size_m", p.size_m, positive("m"));
-  p.thickness_m = f.number("thickness_m", p.thickness_m, positive("m"));
+  p.size_m = f.number("size_m", p.size_m, bound("rig.platform.size_m"));
+  p.thickness_m = f.number("thickness_m", p.thickness_m, bound("rig.platform.thickness_m"));
   f.finish();
   return p;
 }
@@ -56,8 +58,8 @@ ContactSphereSpec read_sphere(Fields f) {
   s.name = f.required_text("name", "a name for the contact sphere");
   s.body = f.required_text("body", "the name of the model body the sphere is fixed to");
   if (!f.has("location_m")) f.fail("location_m", f.missing("location_m", "[x, y, z] in the body frame (m)"));
-  s.location_m = f.vec3("location_m", s.location_m, any_number("m"));
-  s.radius_m = f.number("radius_m", s.radius_m, positive("m"));
+  s.location_m = f.vec3("location_m", s.location_m, bound("rig.contact.spheres.location_m"));
+  s.radius_m = f.number("radius_m", s.radius_m, bound("rig.contact.spheres.radius_m"));
   f.finish();
   return s;
 }
@@ -77,12 +79,12 @@ ContactSection read_contact(Fields f) {
   ContactSection c;
   c.spheres = read_spheres(f);
   c.rest_on_plane = f.boolean("rest_on_plane", c.rest_on_plane);
-  c.stiffness = f.number("stiffness", c.stiffness, positive("Pa"));
-  c.dissipation = f.number("dissipation", c.dissipation, non_negative("s/m"));
-  c.static_friction = f.number("static_friction", c.static_friction, non_negative());
-  c.dynamic_friction = f.number("dynamic_friction", c.dynamic_friction, non_negative());
-  c.viscous_friction = f.number("viscous_friction", c.viscous_friction, non_negative("s/m"));
-  c.transition_velocity = f.number("transition_velocity", c.transition_velocity, positive("m/s"));
+  c.stiffness = f.number("stiffness", c.stiffness, bound("rig.contact.stiffness"));
+  c.dissipation = f.number("dissipation", c.dissipation, bound("rig.contact.dissipation"));
+  c.static_friction = f.number("static_friction", c.static_friction, bound("rig.contact.static_friction"));
+  c.dynamic_friction = f.number("dynamic_friction", c.dynamic_friction, bound("rig.contact.dynamic_friction"));
+  c.viscous_friction = f.number("viscous_friction", c.viscous_friction, bound("rig.contact.viscous_friction"));
+  c.transition_velocity = f.number("transition_velocity", c.transition_velocity, bound("rig.contact.transition_velocity"));
   // Simbody's contact materials require dynamic friction <= static friction.
   if (c.dynamic_friction > c.static_friction)
     f.fail(f.has("dynamic_friction") ? "dynamic_friction" : "static_friction",
@@ -93,22 +95,22 @@ ContactSection read_contact(Fields f) {
 
 BushingSpec read_bushing(Fields f, BushingSpec b) {
   b.enabled = f.boolean("enabled", b.enabled);
-  b.rotational_stiffness_Nm_per_rad = f.vec3("rotational_stiffness_Nm_per_rad", b.rotational_stiffness_Nm_per_rad, non_negative("Nm/rad"));
-  b.rotational_damping_Nms_per_rad = f.vec3("rotational_damping_Nms_per_rad", b.rotational_damping_Nms_per_rad, non_negative("Nms/rad"));
-  b.translational_stiffness_N_per_m = f.vec3("translational_stiffness_N_per_m", b.translational_stiffness_N_per_m, non_negative("N/m"));
-  b.translational_damping_Ns_per_m = f.vec3("translational_damping_Ns_per_m", b.translational_damping_Ns_per_m, non_negative("Ns/m"));
+  b.rotational_stiffness_Nm_per_rad = f.vec3("rotational_stiffness_Nm_per_rad", b.rotational_stiffness_Nm_per_rad, bound("rig.bushings.*.rotational_stiffness_Nm_per_rad"));
+  b.rotational_damping_Nms_per_rad = f.vec3("rotational_damping_Nms_per_rad", b.rotational_damping_Nms_per_rad, bound("rig.bushings.*.rotational_damping_Nms_per_rad"));
+  b.translational_stiffness_N_per_m = f.vec3("translational_stiffness_N_per_m", b.translational_stiffness_N_per_m, bound("rig.bushings.*.translational_stiffness_N_per_m"));
+  b.translational_damping_Ns_per_m = f.vec3("translational_damping_Ns_per_m", b.translational_damping_Ns_per_m, bound("rig.bushings.*.translational_damping_Ns_per_m"));
   f.finish();
   return b;
 }
 
 LimitSpec read_limit(Fields f, LimitSpec l) {
   l.enabled = f.boolean("enabled", l.enabled);
-  l.upper_limit_deg = f.number("upper_limit_deg", l.upper_limit_deg, any_number("deg"));
-  l.lower_limit_deg = f.number("lower_limit_deg", l.lower_limit_deg, any_number("deg"));
-  l.upper_stiffness_Nm_per_deg = f.number("upper_stiffness_Nm_per_deg", l.upper_stiffness_Nm_per_deg, non_negative("Nm/deg"));
-  l.lower_stiffness_Nm_per_deg = f.number("lower_stiffness_Nm_per_deg", l.lower_stiffness_Nm_per_deg, non_negative("Nm/deg"));
-  l.damping_Nms_per_deg = f.number("damping_Nms_per_deg", l.damping_Nms_per_deg, non_negative("Nms/deg"));
-  l.transition_deg = f.number("transition_deg", l.transition_deg, positive("deg"));
+  l.upper_limit_deg = f.number("upper_limit_deg", l.upper_limit_deg, bound("rig.limits.*.upper_limit_deg"));
+  l.lower_limit_deg = f.number("lower_limit_deg", l.lower_limit_deg, bound("rig.limits.*.lower_limit_deg"));
+  l.upper_stiffness_Nm_per_deg = f.number("upper_stiffness_Nm_per_deg", l.upper_stiffness_Nm_per_deg, bound("rig.limits.*.upper_stiffness_Nm_per_deg"));
+  l.lower_stiffness_Nm_per_deg = f.number("lower_stiffness_Nm_per_deg", l.lower_stiffness_Nm_per_deg, bound("rig.limits.*.lower_stiffness_Nm_per_deg"));
+  l.damping_Nms_per_deg = f.number("damping_Nms_per_deg", l.damping_Nms_per_deg, bound("rig.limits.*.damping_Nms_per_deg"));
+  l.transition_deg = f.number("transition_deg", l.transition_deg, bound("rig.limits.*.transition_deg"));
   if (!(l.lower_limit_deg < l.upper_limit_deg))
     f.fail(f.has("lower_limit_deg") ? "lower_limit_deg" : "upper_limit_deg",
            fmt::format("lower limit ({} deg) must be below the upper limit ({} deg)", l.lower_limit_deg, l.upper_limit_deg));
@@ -124,7 +126,7 @@ ModelSection read_model_section(Fields f, const fs::path& spec_folder) {
   m.resolved_file = resolve_model_file(f, m.file, spec_folder);
   m.posture = f.choice("posture", m.posture, kPostures);
   // Degrees or metres by the coordinate's motion type, known only once the model is read.
-  m.posture_overrides = f.number_table("posture_overrides", any_number("deg or m"));
+  m.posture_overrides = f.number_table("posture_overrides", bound("model.posture_overrides"));
   m.solve_equilibrium = f.boolean("solve_equilibrium", m.solve_equilibrium);
   m.com_over_bos = f.choice("com_over_bos", m.com_over_bos, kComOverBos);
   m.optimise_posture = f.boolean("optimise_posture", m.optimise_posture);
@@ -156,8 +158,8 @@ MusclesSection read_muscles_section(Fields f) {
   for (const std::string& name : f.choice_list("models", default_models, names_of(kMuscleModels)))
     m.models.push_back(from_name(kMuscleModels, name));
   m.tendon = enum_choice(f, "tendon", m.tendon, kTendonModes);
-  m.srs_gamma = f.number("srs_gamma", m.srs_gamma, positive());
-  m.srs_dissipation = f.number("srs_dissipation", m.srs_dissipation, non_negative("s/m"));
+  m.srs_gamma = f.number("srs_gamma", m.srs_gamma, bound("muscles.srs_gamma"));
+  m.srs_dissipation = f.number("srs_dissipation", m.srs_dissipation, bound("muscles.srs_dissipation"));
   m.activation_dynamics = f.boolean("activation_dynamics", m.activation_dynamics);
   f.finish();
   return m;
@@ -166,17 +168,17 @@ MusclesSection read_muscles_section(Fields f) {
 CoactivationSection read_coactivation_section(Fields f) {
   CoactivationSection c;
   c.target_joint = f.choice("target_joint", c.target_joint, kTargetJoints);
-  c.levels_Nm_per_rad = f.axis("levels_Nm_per_rad", positive("Nm/rad")).value_or(std::vector<double>{});
+  c.levels_Nm_per_rad = f.axis("levels_Nm_per_rad", bound("coactivation.levels_Nm_per_rad")).value_or(std::vector<double>{});
   c.include_base = f.boolean("include_base", c.include_base);
   if (!c.include_base && c.levels_Nm_per_rad.empty())
     f.fail("include_base", "no co-activation levels: give levels_Nm_per_rad, or set include_base = true");
   // Below 1 the objective sum a_i^p is not convex and the optimum is not unique.
-  c.activation_exponent = f.number("activation_exponent", c.activation_exponent, at_least(1.0));
+  c.activation_exponent = f.number("activation_exponent", c.activation_exponent, bound("coactivation.activation_exponent"));
   c.min_activation = f.optional_number("min_activation", in_zero_to_one());
   c.stiffness_estimate = enum_choice(f, "stiffness_estimate", c.stiffness_estimate, kStiffnessEstimates);
   c.reserve_actuators = f.boolean("reserve_actuators", c.reserve_actuators);
-  c.reserve_penalty = f.number("reserve_penalty", c.reserve_penalty, positive());
-  c.tolerance = f.number("tolerance", c.tolerance, positive());
+  c.reserve_penalty = f.number("reserve_penalty", c.reserve_penalty, bound("coactivation.reserve_penalty"));
+  c.tolerance = f.number("tolerance", c.tolerance, bound("coactivation.tolerance"));
   c.max_iterations = f.integer("max_iterations", c.max_iterations, 1);
   f.finish();
   return c;
@@ -184,10 +186,10 @@ CoactivationSection read_coactivation_section(Fields f) {
 
 PerturbationSection read_perturbation_section(Fields f) {
   PerturbationSection p;
-  auto displacements = f.axis("displacements_m", any_number("m"));
+  auto displacements = f.axis("displacements_m", bound("perturbation.displacements_m"));
   if (!displacements) f.fail("displacements_m", f.missing("displacements_m", "the platform displacements (m), as a list or as {start, stop, step}"));
   p.displacements_m = *displacements;
-  p.duration_s = f.number("duration_s", p.duration_s, positive("s"));
+  p.duration_s = f.number("duration_s", p.duration_s, bound("perturbation.duration_s"));
   p.profile = f.choice("profile", p.profile, kPerturbationProfiles);
   f.finish();
   return p;
@@ -195,15 +197,15 @@ PerturbationSection read_perturbation_section(Fields f) {
 
 SimulationSection read_simulation_section(Fields f) {
   SimulationSection s;
-  s.t_end_s = f.number("t_end_s", s.t_end_s, positive("s"));
+  s.t_end_s = f.number("t_end_s", s.t_end_s, bound("simulation.t_end_s"));
   s.integrator = f.choice("integrator", s.integrator, kIntegrators);
-  s.accuracy = f.number("accuracy", s.accuracy, inside_zero_to_one());
-  s.max_step_s = f.number("max_step_s", s.max_step_s, positive("s"));
+  s.accuracy = f.number("accuracy", s.accuracy, bound("simulation.accuracy"));
+  s.max_step_s = f.number("max_step_s", s.max_step_s, bound("simulation.max_step_s"));
   if (s.max_step_s > s.t_end_s)
     f.fail(f.has("max_step_s") ? "max_step_s" : "t_end_s",
            fmt::format("the maximum step ({} s) must not exceed t_end_s ({} s)", s.max_step_s, s.t_end_s));
-  s.output_rate_Hz = f.number("output_rate_Hz", s.output_rate_Hz, positive("Hz"));
-  s.wall_clock_limit_s = f.number("wall_clock_limit_s", s.wall_clock_limit_s, positive("s"));
+  s.output_rate_Hz = f.number("output_rate_Hz", s.output_rate_Hz, bound("simulation.output_rate_Hz"));
+  s.wall_clock_limit_s = f.number("wall_clock_limit_s", s.wall_clock_limit_s, bound("simulation.wall_clock_limit_s"));
   f.finish();
   return s;
 }
