@@ -2,9 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace stancesweep::results::h5 {
+
+// HDF5's exit handler closes every file still open. A file whose close failed
+// (its flush hit a full disk or a file-size limit) is left half closed, and the
+// handler then crashes on it after the error has been reported. Every store is
+// closed explicitly, so the process goes without the handler. Registered before
+// main, so before HDF5 initialises itself on its first call.
+[[maybe_unused]] const bool g_without_exit_handler = H5dont_atexit() >= 0;
 
 void quiet_this_thread() {
   thread_local bool quiet = false;
@@ -32,9 +40,10 @@ std::string operating_system_reason(const std::string& description) {
   return description.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
+// "file write failed: time = Wed Dec 16 20:25:14 2026\n, filename = ...": the
+// clause before its details.
 std::string first_clause(const std::string& description) {
-  auto end = description.find(',');
-  return description.substr(0, end);
+  return description.substr(0, std::min(description.find(','), description.find(": time =")));
 }
 
 }  // namespace

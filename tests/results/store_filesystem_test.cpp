@@ -150,6 +150,27 @@ TEST(StoreFileSystem, AFileSizeLimitFailsCreationButNotCommits) {
   EXPECT_EQ(store.task_counts().pending, 0u);
 }
 
+// Through the binary, so the whole process is seen to its end: the error is
+// reported with exit code 2 and the process ends normally (HDF5's exit handler
+// once crashed on the file whose close had failed), leaving no file behind.
+TEST(StoreFileSystem, AFileSizeLimitDuringCreationIsExitTwoWithoutACrash) {
+  std::string dir = test::temp_dir("file-size-limit-cli");
+  std::string spec = dir + "/spec.toml";
+  test::write_text(spec, "[model]\nfile = \"" + test::source_path("models/gait2354.osim") +
+                             "\"\n[coactivation]\nlevels_Nm_per_rad = [300, 600]\n[perturbation]\ndisplacements_m = [-0.2, -0.1, 0.0, 0.1, 0.2]\n");
+  std::string command = "ulimit -f 50; trap '' XFSZ; exec '" + std::string(STANCESWEEP_EXECUTABLE) + "' run '" + spec + "' -o '" + dir +
+                        "/store.h5' --dry-physics 2>'" + dir + "/stderr.txt'";
+  int status = std::system(("sh -c \"" + command + "\"").c_str());
+  std::string err = test::read_text(dir + "/stderr.txt");
+  std::filesystem::remove(dir + "/stderr.txt");
+  ASSERT_TRUE(WIFEXITED(status)) << err;
+  // sh reports a child ended by a signal as 128 + the signal.
+  EXPECT_EQ(WEXITSTATUS(status), 2) << err;
+  EXPECT_NE(err.find(dir + "/store.h5: cannot create the store"), std::string::npos) << err;
+  EXPECT_NE(err.find("File too large (HDF5: file write failed)"), std::string::npos) << err;
+  EXPECT_EQ(files_in(dir), 1u) << "a store or a temporary file was left behind";
+}
+
 // Without root, a folder without write permission stands in for a read-only
 // file system (root ignores folder permissions, so it needs the mount).
 TEST(StoreFileSystem, AFolderWithoutWritePermissionRefusesNewStores) {
