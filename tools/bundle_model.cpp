@@ -22,8 +22,8 @@ std::string header_for(const stancesweep::model::Model& m, const std::string& so
          "     Authors (the model's <credits>): " + authors + "\n"
          "     License: Creative Commons Attribution 3.0 (CC BY 3.0), http://creativecommons.org/licenses/by/3.0/ .\n"
          "     Changes: visual geometry, markers and other display-only parts removed; every property written\n"
-         "     explicitly with its OpenSim 4 default where the source left it out. Do not edit by hand: rerun\n"
-         "     `cmake --build build --target update-bundled-model`. ";
+         "     explicitly with its OpenSim 4 default where the source left it out. Do not edit by hand:\n"
+         "     build the project's update-bundled-model target instead. ";
 }
 
 }  // namespace

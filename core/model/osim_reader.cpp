@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -22,6 +24,13 @@ namespace stancesweep::model {
 namespace {
 
 using tinyxml2::XMLElement;
+
+// A model file's size limit: far above a full-body model (gait2354 is under 1 MB).
+constexpr std::size_t kMaxOsimBytes = 64'000'000;
+// Bounds of a body's mass properties (a whole body is below 1e3 kg, 1e2 kg m^2, 10 m).
+constexpr double kMaxMass_kg = 1e5;
+constexpr double kMaxInertia_kgm2 = 1e6;
+constexpr double kMaxLength_m = 1e3;
 
 // Components a socket may name, registered by absolute path.
 enum class ComponentKind { Frame, Coordinate, ContactGeometry };
@@ -92,25 +101,41 @@ class Reader {
     return out;
   }
 
+  // Decimal numbers only, as OpenSim reads them: no hexadecimal ("0x10"), no
+  // "inf" or "nan", nothing that overflows a double or underflows to zero.
   std::vector<double> numbers(const XMLElement* el) const {
     std::vector<double> out;
-    std::string text = text_of(el);
-    const char* p = text.c_str();
-    while (*p) {
-      while (*p && std::isspace(static_cast<unsigned char>(*p))) ++p;
-      if (!*p) break;
-      char* end = nullptr;
-      errno = 0;
-      double v = std::strtod(p, &end);
-      if (end == p) {
-        std::string word(p, std::find_if(p, text.c_str() + text.size(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); }));
-        fail(el, fmt::format("expected a number, found \"{}\"", word));
-      }
-      if (!std::isfinite(v)) fail(el, "expected a finite number");
-      out.push_back(v);
-      p = end;
+    const std::string text = text_of(el);
+    auto is_space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+    for (auto p = text.begin(); p != text.end();) {
+      p = std::find_if_not(p, text.end(), is_space);
+      if (p == text.end()) break;
+      const auto word_end = std::find_if(p, text.end(), is_space);
+      const std::string_view word(&*p, std::size_t(word_end - p));
+      if (std::optional<std::string> why = decimal_problem(word, out.emplace_back()))
+        fail(el, fmt::format("expected a number, found \"{}\"{}", shortened(word), *why));
+      p = word_end;
     }
     return out;
+  }
+  static std::optional<std::string> decimal_problem(std::string_view word, double& value) {
+    const bool plus = !word.empty() && word[0] == '+';
+    std::string_view digits = word.substr(plus ? 1 : 0);
+    const bool numeric_start = !digits.empty() && (std::isdigit(static_cast<unsigned char>(digits[0])) || digits[0] == '.' ||
+                                                   (digits[0] == '-' && !plus));
+    if (!numeric_start) return "";
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value, std::chars_format::general);
+    if (error == std::errc::result_out_of_range) return " (out of the range of a double)";
+    if (error != std::errc() || end != digits.data() + digits.size()) return "";
+    if (!std::isfinite(value)) return " (not finite)";
+    // Nonzero digits that round to zero underflowed.
+    const std::string_view mantissa = digits.substr(0, digits.find_first_of("eE"));
+    if (value == 0.0 && mantissa.find_first_of("123456789") != std::string_view::npos) return " (out of the range of a double)";
+    return std::nullopt;
+  }
+  static std::string shortened(std::string_view word) {
+    constexpr std::size_t kShown = 40;
+    return word.size() <= kShown ? std::string(word) : fmt::format("{}...", word.substr(0, kShown));
   }
   double number(const XMLElement* el) const {
     auto v = numbers(el);
@@ -287,6 +312,8 @@ Model Reader::read(const tinyxml2::XMLDocument& doc) {
   const XMLElement* root = doc.RootElement();
   if (!root || std::string_view(root->Name()) != "OpenSimDocument")
     fail(root, "not an OpenSim model: the root element must be <OpenSimDocument>");
+  if (const XMLElement* second = root->NextSiblingElement())
+    fail(second, "a second root element; an XML document has one, <OpenSimDocument>");
   const char* version = root->Attribute("Version");
   if (!version) fail(root, "missing the Version attribute; expected Version=\"40000\" or later (OpenSim 4.0)");
   char* end = nullptr;
@@ -301,6 +328,7 @@ Model Reader::read(const tinyxml2::XMLDocument& doc) {
   check_children(root, {"Model"});
   const XMLElement* m = child(root, "Model");
   if (!m) fail(root, "contains no <Model>");
+  if (const XMLElement* second = m->NextSiblingElement("Model")) fail(second, "a second <Model>; a model file holds one");
   read_model(m);
   return std::move(model_);
 }
@@ -325,6 +353,7 @@ void Reader::read_model(const XMLElement* m) {
     if (std::string_view(b->Name()) != "Body") fail(b, "unsupported body type; expected <Body>");
     read_body(b);
   });
+  if (model_.bodies.size() == 1) fail(m, "the model has no bodies; expected a <BodySet> with the bodies of a musculoskeletal model");
   read_body_components();
   if (auto* js = child(m, "JointSet")) {
     check_children(js, {"objects", "groups"});
@@ -372,11 +401,18 @@ void Reader::read_body(const XMLElement* b) {
   const XMLElement* mass = child(b, "mass");
   body.mass = mass ? number(mass) : 1.0;  // OpenSim's default
   if (body.mass < 0.0) fail(mass, fmt::format("mass {} kg is negative", body.mass));
+  // Far beyond any body, short of where the dynamics lose their precision.
+  if (body.mass >= kMaxMass_kg) fail(mass, fmt::format("mass {} kg is not below {} kg", body.mass, kMaxMass_kg));
   body.mass_center = vec3_or(b, "mass_center", {0, 0, 0});
+  for (double x : body.mass_center)
+    if (std::abs(x) >= kMaxLength_m)
+      fail(child(b, "mass_center"), fmt::format("a mass centre coordinate of {} m is not within {} m of the body's origin", x, kMaxLength_m));
   if (const XMLElement* in = child(b, "inertia")) {
     auto v = numbers(in);
     if (v.size() != 6) fail(in, fmt::format("expected 6 numbers (Ixx Iyy Izz Ixy Ixz Iyz), found {}", v.size()));
     std::copy(v.begin(), v.end(), body.inertia.begin());
+    for (double i : v)
+      if (std::abs(i) >= kMaxInertia_kgm2) fail(in, fmt::format("an inertia of {} kg m^2 is not below {} kg m^2", i, kMaxInertia_kgm2));
     if (std::string why = inertia_problem(body.inertia); !why.empty()) fail(in, why);
   } else {
     body.inertia = {1, 1, 1, 0, 0, 0};  // OpenSim's default
@@ -962,11 +998,19 @@ void Reader::finish() {
 }
 
 std::string read_file_text(const std::string& path) {
+  if (path.find('\0') != std::string::npos)
+    throw InputError({path.substr(0, path.find('\0')), 0, ""}, "the model file's path contains a NUL character");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, ""}, std::string("cannot open the model file: ") + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // One byte more than a model may have is enough to refuse a larger one
+  // (or an endless file such as /dev/zero) without reading it all.
+  std::string text(kMaxOsimBytes + 1, '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  if (in.bad()) throw InputError({path, 0, ""}, "cannot read the model file");
+  text.resize(std::size_t(in.gcount()));
+  if (text.size() > kMaxOsimBytes)
+    throw InputError({path, 0, ""}, fmt::format("is larger than a model file may be: at most {} bytes", kMaxOsimBytes));
+  return text;
 }
 
 }  // namespace

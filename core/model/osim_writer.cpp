@@ -2,6 +2,8 @@
 
 #include <tinyxml2.h>
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -25,7 +27,13 @@ class Writer {
 
   void write(XMLDocument& doc, const OsimWriteOptions& options) {
     doc.InsertEndChild(doc.NewDeclaration(R"(xml version="1.0" encoding="UTF-8")"));
-    if (!options.header_comment.empty()) doc.InsertEndChild(doc.NewComment(options.header_comment.c_str()));
+    if (!options.header_comment.empty()) {
+      // XML forbids "--" inside a comment and a "-" just before its end; strict parsers refuse the file.
+      const std::string& c = options.header_comment;
+      if (c.find("--") != std::string::npos || c.back() == '-')
+        throw std::invalid_argument("an XML comment may not contain \"--\" or end with \"-\"");
+      doc.InsertEndChild(doc.NewComment(c.c_str()));
+    }
     XMLElement* root = doc.NewElement("OpenSimDocument");
     root->SetAttribute("Version", "40000");
     doc.InsertEndChild(root);

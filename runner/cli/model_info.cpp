@@ -5,6 +5,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "core/common/input_error.h"
 #include "core/model/osim_reader.h"
 #include "core/multibody/dynamics.h"
 #include "core/path/geometry_path.h"
@@ -125,6 +126,19 @@ void print_text(const json& j, bool posed) {
                              s["name"].get<std::string>(), s["reason"].get<std::string>());
 }
 
+// JSON has no NaN or infinity (a writer would put null); a non-finite figure of
+// the model is a property of the input, reported with where it is.
+void require_finite(const json& j, const std::string& where, const std::string& model_file) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>()))
+    throw InputError({model_file, 0, where}, fmt::format("the model gives a non-finite value ({}); check its masses, "
+                                                         "mass centres and geometry",
+                                                         j.get<double>()));
+  if (j.is_array())
+    for (std::size_t i = 0; i < j.size(); ++i) require_finite(j[i], fmt::format("{}[{}]", where, i), model_file);
+  if (j.is_object())
+    for (const auto& [key, value] : j.items()) require_finite(value, where.empty() ? key : where + "." + key, model_file);
+}
+
 }  // namespace
 
 void add_model_info_command(CLI::App& app, Action& action) {
@@ -144,6 +158,7 @@ void add_model_info_command(CLI::App& app, Action& action) {
       std::map<int, double> pose = o->pose_file.empty() ? std::map<int, double>{} : read_pose_file(o->pose_file, m);
       PosedModel pm(std::move(m), pose);
       json j = model_json(pm);
+      require_finite(j, "", o->model_file);
       if (o->format == "json") {
         std::cout << j.dump(2) << "\n";
       } else {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+
+#include "core/common/input_error.h"
 
 #include "tests/support/test_paths.h"
 
@@ -14,6 +17,79 @@ int count_points(const Model& m, PathPoint::Kind kind) {
   for (const Muscle& mu : m.muscles)
     n += int(std::count_if(mu.path.points.begin(), mu.path.points.end(), [&](const PathPoint& p) { return p.kind == kind; }));
   return n;
+}
+
+// ------------------------------------------------------------ strictness
+std::string bundled_text() { return test::read_text(test::source_path("models/gait2354.osim")); }
+
+// The bundled model with the text of its first <tag> replaced by `value`.
+std::string with_first(const std::string& tag, const std::string& value) {
+  std::string text = bundled_text();
+  std::size_t begin = text.find("<" + tag + ">") + tag.size() + 2;
+  return text.replace(begin, text.find("</" + tag + ">", begin) - begin, value);
+}
+
+std::string error_of(const std::string& xml) {
+  try {
+    read_osim_text(xml, "m.osim");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(OsimReader, NumbersAreDecimalAsOpenSimReadsThem) {
+  // Correctly rounded, as strtod: the same bits for every decimal form.
+  for (const char* word : {"11.777", "+2.5", ".5", "5.", "0.0707", "1e-5", "2.5E+3", "0.1000000000000000055511151231257827"}) {
+    Model m = read_osim_text(with_first("mass", word), "m.osim");
+    EXPECT_EQ(m.bodies[1].mass, std::strtod(word, nullptr)) << word;
+  }
+  for (const char* word : {"0x10", "0x1p3", "inf", "-inf", "nan", "1e400", "1e-400", "1,5", "ten", "--1", "+-1", "1e"}) {
+    std::string error = error_of(with_first("mass", word));
+    EXPECT_NE(error.find("m.osim:"), std::string::npos) << word << ": " << error;
+    EXPECT_NE(error.find("<mass>: expected a number, found \"" + std::string(word) + "\""), std::string::npos) << error;
+  }
+  EXPECT_NE(error_of(with_first("mass_center", "0 1e999 0")).find("<mass_center>: expected a number, found \"1e999\" (out of the range"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_first("location", "0 nan 0")).find("<location>"), std::string::npos);
+}
+
+TEST(OsimReader, MassPropertiesBeyondAnyBodyAreRefused) {
+  EXPECT_NE(error_of(with_first("mass", "1e300")).find("<mass>: mass 1e+300 kg is not below 100000 kg"), std::string::npos)
+      << error_of(with_first("mass", "1e300"));
+  EXPECT_NE(error_of(with_first("mass_center", "0 1e300 0")).find("<mass_center>: a mass centre coordinate"), std::string::npos);
+  EXPECT_NE(error_of(with_first("inertia", "1e300 1e300 1e300 0 0 0")).find("<inertia>: an inertia of 1e+300"), std::string::npos);
+}
+
+TEST(OsimReader, OneDocumentWithOneNonEmptyModel) {
+  std::string text = bundled_text();
+  std::size_t begin = text.find("<Model"), end = text.find("</Model>") + 8;
+  std::string two_models = text;
+  two_models.insert(end, text.substr(begin, end - begin));
+  EXPECT_NE(error_of(two_models).find("a second <Model>"), std::string::npos) << error_of(two_models);
+  std::string two_roots = error_of(text + "<OpenSimDocument Version=\"40000\"/>\n");
+  EXPECT_NE(two_roots.find("<OpenSimDocument>: a second root element"), std::string::npos) << two_roots;
+  std::string empty = error_of("<OpenSimDocument Version=\"40000\"><Model/></OpenSimDocument>");
+  EXPECT_NE(empty.find("m.osim:1: <Model>: the model has no bodies"), std::string::npos) << empty;
+}
+
+TEST(OsimReader, APathWithANulIsRefusedNotCut) {
+  std::string path = test::source_path("models/gait2354.osim") + std::string(1, '\0') + ".txt";
+  try {
+    read_osim_file(path);
+    FAIL() << "read a path cut at its NUL";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("contains a NUL character"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OsimReader, AnEndlessFileIsRefusedWithoutReadingItAll) {
+  try {
+    read_osim_file("/dev/zero");
+    FAIL() << "accepted /dev/zero";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 64000000 bytes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(OsimReader, Gait2354HasTheDocumentedStructure) {

@@ -44,6 +44,24 @@ TEST(BundledModel, IsWhatTheBundlerMakesFromTheReference) {
       << "models/gait2354.osim is stale: run `cmake --build build --target update-bundled-model`";
 }
 
+// XML forbids "--" inside a comment; strict parsers (libxml2, Python's
+// ElementTree) refuse a file that has one.
+TEST(BundledModel, IsStrictXml) {
+  std::string text = test::read_text(test::source_path("models/gait2354.osim"));
+  std::size_t comments = 0;
+  for (std::size_t open = text.find("<!--"); open != std::string::npos; open = text.find("<!--", open + 4), ++comments) {
+    std::size_t close = text.find("-->", open + 4);
+    ASSERT_NE(close, std::string::npos);
+    std::string body = text.substr(open + 4, close - open - 4);
+    EXPECT_EQ(body.find("--"), std::string::npos) << body;
+    EXPECT_NE(body.back(), '-') << body;
+  }
+  EXPECT_EQ(comments, 1u);
+  OsimWriteOptions bad;
+  bad.header_comment = "run `cmake --build`";
+  EXPECT_THROW(write_osim_text(read_osim_file(test::source_path("models/gait2354.osim")), bad), std::invalid_argument);
+}
+
 TEST(BundledModel, CreditsTheAuthorsAndLicense) {
   std::string text = test::read_text(test::source_path("models/gait2354.osim"));
   EXPECT_NE(text.find("CC BY 3.0"), std::string::npos);
