@@ -62,12 +62,15 @@ json trajectory_json(const simulate::Trajectory& t, const simulate::TrajectoryLa
   return out;
 }
 
+// A failed simulation has no outcome: null, as the store leaves it unset.
+json outcome_or_null(bool ok, auto value) { return ok ? json(value) : json(nullptr); }
+
 json task_json(const runner::TaskOutcome& t, const simulate::TrajectoryLayout& layout) {
   return {{"ok", t.ok},
           {"error", t.error},
-          {"time_to_fall_s", t.time_to_fall_s},
-          {"fell", t.fell},
-          {"stability_index", t.stability_index},
+          {"time_to_fall_s", outcome_or_null(t.ok, t.time_to_fall_s)},
+          {"fell", outcome_or_null(t.ok, t.fell)},
+          {"stability_index", outcome_or_null(t.ok, t.stability_index)},
           {"wall_time_s", t.wall_time_s},
           {"integrator_steps", t.integrator_steps},
           {"trajectory", trajectory_json(t.trajectory, layout)}};

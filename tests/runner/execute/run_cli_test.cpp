@@ -1,5 +1,7 @@
 // run, optimize, resume and simulate through the stancesweep binary, with the dry physics.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <signal.h>
 
 #include <filesystem>
@@ -279,6 +281,22 @@ TEST(SimulateCommand, WritesTheSweepsOutcomeAndTheTrajectoryAsJson) {
   CommandResult unknown = run_stancesweep("simulate '" + s.spec + "' --config srs-k999 --displacement 0.1 -o '" + out + "' --dry-physics");
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("hill-base"), std::string::npos) << unknown.err;
+}
+
+// A failed simulation has no time to fall, no fall and no stability index:
+// null, as the store leaves them unset, never a number that looks like a result.
+TEST(SimulateCommand, AFailedTaskHasNullOutcomes) {
+  CliSweep s = make_sweep("cli-simulate-failed", {{300}, {-0.1, 0.1}, ""});
+  std::string out = s.dir + "/failed.json";
+  ::setenv("STANCESWEEP_DRY_FAIL_DISPLACEMENTS", "0.1", 1);
+  CommandResult r = run_stancesweep("simulate '" + s.spec + "' --config srs-k300 --displacement 0.1 -o '" + out + "' --dry-physics");
+  ::unsetenv("STANCESWEEP_DRY_FAIL_DISPLACEMENTS");
+  ASSERT_EQ(r.exit_code, 1) << r.err;
+  nlohmann::json task = nlohmann::json::parse(read_text(out))["task"];
+  EXPECT_FALSE(task["ok"].get<bool>());
+  EXPECT_FALSE(task["error"].get<std::string>().empty());
+  for (const char* key : {"time_to_fall_s", "fell", "stability_index"}) EXPECT_TRUE(task[key].is_null()) << key << ": " << task[key];
+  EXPECT_TRUE(task["integrator_steps"].is_number());
 }
 
 }  // namespace
