@@ -191,7 +191,7 @@ const std::vector<KeyBound>& table() {
       {"simulation.max_step_s", from(1e-6, 10.0, "s"), kWork},
       {"simulation.t_end_s", above(0.0, 100.0, "s"), "with output_rate_Hz, at most a million samples per trajectory"},
       {"simulation.output_rate_Hz", from(1.0, 10'000.0, "Hz"), "with t_end_s, at most a million samples per trajectory"},
-      {"simulation.wall_clock_limit_s", above(0.0, 1e7, "s"), "a task's time limit of up to about 115 days"},
+      {"simulation.wall_clock_limit_s", from(1e-6, 1e7, "s"), "a task's time limit from a microsecond to about 115 days"},
       {"perturbation.duration_s", from(1e-3, 100.0, "s"), kPhysical},
       {"perturbation.displacements_m", above(-10.0, 10.0, "m"), kPhysical},
       {"rig.platform.size_m", from(0.1, 100.0, "m"), kPhysical},
@@ -216,12 +216,12 @@ const std::vector<KeyBound>& table() {
       {"rig.limits.*.damping_Nms_per_deg", from(0.0, 1e5, "Nms/deg"), kPhysical},
       {"rig.limits.*.transition_deg", from(1e-3, 360.0, "deg"), "an angle within one turn"},
       {"model.posture_overrides", above(-1e3, 1e3, "deg or m"), "a joint angle or a position within reach of the rig"},
-      {"muscles.srs_gamma", above(0.0, 1e3, ""), kPhysical},
+      {"muscles.srs_gamma", from(1e-2, 1e3, ""), kPhysical},
       {"muscles.srs_dissipation", from(0.0, 1e3, "s/m"), kPhysical},
       {"coactivation.levels_Nm_per_rad", from(1e-3, 1e6, "Nm/rad"),
        "joint stiffnesses a musculature can reach; also keeps each level's id within the store's 64 bytes"},
       {"coactivation.activation_exponent", from(1.0, 100.0, ""), "a convex objective that double precision can evaluate"},
-      {"coactivation.reserve_penalty", above(0.0, 1e12, ""), kSolver},
+      {"coactivation.reserve_penalty", from(1e-6, 1e12, ""), kSolver},
       {"coactivation.tolerance", from(1e-14, 1.0, ""), kSolver},
   };
   return bounds;

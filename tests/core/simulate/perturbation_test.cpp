@@ -107,6 +107,13 @@ TEST(Perturbation, ABlowUpIsAFailedOutcomeWithItsReason) {
   PerturbationOutcome cancelled = simulate_perturbation(f.model, initial_state(f.model, f.ic, 0.2), f.integration, cancel);
   EXPECT_FALSE(cancelled.ok);
   EXPECT_EQ(cancelled.error, "cancelled");
+  // An accuracy the specification refuses still fails the task with Simbody's
+  // words, never a crash, when it reaches the integrator.
+  IntegrationSettings absurd = f.integration;
+  absurd.accuracy = 1e-300;
+  PerturbationOutcome stuck = f.run(0.2, absurd);
+  EXPECT_FALSE(stuck.ok);
+  EXPECT_NE(stuck.error.find("Integrator step failed"), std::string::npos) << stuck.error;
 }
 
 // An integration that crawls: so tight an accuracy that the steps shrink towards

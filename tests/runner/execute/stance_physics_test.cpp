@@ -327,14 +327,17 @@ TEST(StancePhysics, BadActivationsOrAFailedLevelFailWithAReason) {
   EXPECT_NE(out.error.find("no solution"), std::string::npos) << out.error;
 }
 
-TEST(StancePhysics, AnIntegratorThatCannotStepFailsWithAReason) {
-  // An accuracy of 1e-300 (the specification allows (0, 1)) leaves Simbody's
-  // integrator no step it can take: Simbody throws; the task fails with its words.
-  Study absurd = make_setup({"simulation.accuracy=1e-300"});
-  const plan::Config& config = *plan::find_config(absurd.plan, "hill-base");
-  const TaskOutcome out = absurd.physics->simulate(config, quick().base, 0.2, kNotCancelled);
-  EXPECT_FALSE(out.ok);
-  EXPECT_NE(out.error.find("Integrator step failed"), std::string::npos) << out.error;
+TEST(StancePhysics, AnAccuracyNoIntegratorCanMeetIsRefusedByTheSpecification) {
+  // 1e-300 leaves Simbody's integrator no step it can take, and 5e-324 reaches one
+  // of its assertions (the process aborts): the specification refuses both.
+  for (const char* accuracy : {"simulation.accuracy=1e-300", "simulation.accuracy=5e-324"}) {
+    try {
+      make_setup({accuracy});
+      ADD_FAILURE() << accuracy << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("simulation.accuracy: must be at least 1e-12"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(StancePhysics, TheWallClockLimitAndTheCancelFlagStopASimulation) {
