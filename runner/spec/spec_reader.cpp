@@ -12,6 +12,7 @@
 
 #include "core/common/input_error.h"
 #include "runner/spec/canonical_toml.h"
+#include "runner/spec/input_limits.h"
 #include "runner/spec/overrides.h"
 #include "runner/spec/sha256.h"
 #include "runner/spec/spec_sections.h"
@@ -130,6 +131,8 @@ toml::table effective_root(const std::string& text, const std::string& display_n
 }  // namespace
 
 SweepSpec read_spec_text(const std::string& text, const std::string& display_name, const std::vector<std::string>& overrides) {
+  check_spec_text(text, display_name);
+  for (const std::string& o : overrides) check_override_text(o);
   toml::table root = effective_root(text, display_name, overrides);
   std::vector<SweptKey> axes = validated_axes(root, find_axes(root, display_name), display_name);
   SweepSpec spec = read_at(root, axes, std::vector<std::size_t>(axes.size(), 0), display_name);
@@ -158,9 +161,13 @@ SweepSpec spec_at(const SweepSpec& spec, const std::vector<std::size_t>& choice)
 SweepSpec read_spec_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, ""}, "cannot read the specification file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return read_spec_text(text.str(), path, overrides);
+  // One byte more than a specification may have is enough to refuse a larger one
+  // (or an endless file such as /dev/zero) without reading it all.
+  std::string text(kMaxSpecBytes + 1, '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  text.resize(std::size_t(in.gcount()));
+  if (in.bad()) throw InputError({path, 0, ""}, "cannot read the specification file");
+  return read_spec_text(text, path, overrides);
 }
 
 }  // namespace stancesweep::spec
