@@ -4,7 +4,7 @@
 pkg_check_modules(LIBCRYPTO REQUIRED IMPORTED_TARGET libcrypto)
 add_library(ss_spec STATIC spec/sweep_spec.cpp spec/axis.cpp spec/did_you_mean.cpp spec/toml_fields.cpp spec/overrides.cpp
             spec/canonical_toml.cpp spec/sha256.cpp spec/spec_sections.cpp spec/spec_reader.cpp spec/model_consistency.cpp
-            plan/plan.cpp)
+            plan/plan.cpp plan/shard.cpp)
 target_link_libraries(ss_spec PUBLIC ss_model stancesweep_flags tomlplusplus::tomlplusplus PRIVATE fmt::fmt PkgConfig::LIBCRYPTO)
 
 # The physics behind runner/physics.h: the dry stand-in and the real one.
@@ -25,7 +25,7 @@ endif()
 add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/json_inputs.cpp cli/model_info.cpp cli/validate.cpp)
 target_sources(ss_cli PRIVATE cli/status.cpp cli/query.cpp)
 target_link_libraries(ss_cli PUBLIC ss_results)
-target_sources(ss_cli PRIVATE cli/run.cpp)
+target_sources(ss_cli PRIVATE cli/run.cpp cli/merge.cpp)
 target_link_libraries(ss_cli PUBLIC ss_execute ss_physics)
 
 target_link_libraries(ss_cli PUBLIC ss_spec ss_path)

@@ -20,5 +20,7 @@ void add_run_command(CLI::App& app, Action& action);
 void add_optimize_command(CLI::App& app, Action& action);
 void add_resume_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
+// runner/cli/merge.cpp
+void add_merge_command(CLI::App& app, Action& action);
 
 }  // namespace stancesweep::cli

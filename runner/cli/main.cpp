@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   cli::add_optimize_command(app, action);
   cli::add_resume_command(app, action);
   cli::add_simulate_command(app, action);
+  cli::add_merge_command(app, action);
 
   try {
     app.parse(argc, argv);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "core/common/input_error.h"
 #include "results/store.h"
@@ -19,6 +20,7 @@
 #include "runner/execute/stored_study.h"
 #include "runner/execute/study_definition.h"
 #include "runner/execute/work.h"
+#include "runner/plan/shard.h"
 #include "runner/spec/joined.h"
 #include "runner/spec/spec_reader.h"
 
@@ -32,6 +34,7 @@ struct SweepOptions {
   std::vector<std::string> overrides;
   int threads = 0;
   bool dry_physics = false;
+  std::string shard;  // K/N or auto; empty: the whole study
 };
 
 struct ResumeOptions {
@@ -81,13 +84,29 @@ int run_session(results::Store& store, const plan::Plan& plan, const runner::Phy
 
 int run_new_sweep(const SweepOptions& o, execute::Stages stages) {
   execute::InterruptHandler interrupt(kExitInterrupted);
+  std::optional<plan::ShardIndex> shard;
+  if (!o.shard.empty()) shard = plan::parse_shard(o.shard, "--shard");
   spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
   refuse_existing_store(o.store_file);
   plan::Plan plan = plan::make_plan(spec);
+  plan::Plan part = shard ? plan::shard_of(plan, *shard, "--shard") : plan;
+  // The physics is built for the whole plan, so a shard's numbers are the whole study's.
   std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
-  results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
+  results::StudyDefinition study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
   results::Store store = results::Store::create(o.store_file, study);
-  return run_session(store, plan, *physics, execute::pending_work(plan, store, false, stages), o.threads);
+  return run_session(store, part, *physics, execute::pending_work(part, store, false, stages), o.threads);
+}
+
+// A shard's store holds part of the plan (docs/cluster.md): its session runs that part.
+plan::Plan part_in_store(const plan::Plan& plan, const results::Store& store) {
+  std::vector<std::int64_t> ids;
+  for (const results::TaskDefinition& task : store.definition().tasks) ids.push_back(task.task_id);
+  if (ids.size() >= plan.tasks.size()) return plan;
+  try {
+    return plan::restrict_to_tasks(plan, ids);
+  } catch (const std::out_of_range&) {
+    return plan;  // not part of this plan: require_same_study says how they differ
+  }
 }
 
 struct StudyToResume {
@@ -115,9 +134,11 @@ int resume_sweep(const ResumeOptions& o) {
   results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
   results::Store store =
       extends ? results::Store::extend(o.store_file, study) : results::Store::open(o.store_file, results::Store::Access::ReadWrite);
+  plan::Plan part = extends ? plan : part_in_store(plan, store);
+  if (part.tasks.size() < plan.tasks.size()) study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
   execute::require_same_study(store.definition(), study, o.store_file);
   if (extends) spdlog::info("extended {} to {} levels and {} tasks", o.store_file, study.levels.size(), study.tasks.size());
-  return run_session(store, plan, *physics, execute::pending_work(plan, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),
+  return run_session(store, part, *physics, execute::pending_work(part, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),
                      o.threads);
 }
 
@@ -176,6 +197,8 @@ void add_sweep_command(CLI::App& app, Action& action, const char* name, const ch
   add_threads_option(cmd, o->threads);
   add_set_option(cmd, o->overrides);
   add_dry_physics_flag(cmd, o->dry_physics);
+  cmd->add_option("--shard", o->shard,
+                  "Only shard K of N of the study (K from 0), or auto: the task of a Slurm job array; `merge` joins the shard stores");
   cmd->callback([&action, o, stages] {
     action = [o, stages] { return run_new_sweep(*o, stages); };
   });

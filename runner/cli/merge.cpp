@@ -1,0 +1,63 @@
+// merge: the shard stores of one study into one store (docs/cluster.md).
+#include <spdlog/spdlog.h>
+
+#include <memory>
+
+#include "core/common/input_error.h"
+#include "results/merge.h"
+#include "results/store.h"
+#include "runner/cli/commands.h"
+#include "runner/cli/exit_codes.h"
+#include "runner/execute/stored_study.h"
+#include "runner/execute/study_definition.h"
+#include "runner/plan/plan.h"
+
+namespace stancesweep::cli {
+
+namespace {
+
+struct MergeCommandOptions {
+  std::string out_file;
+  std::vector<std::string> shard_files;
+  bool partial = false;
+};
+
+// The whole study the first shard belongs to, as a one-machine run's store
+// defines it: its specification planned again, under the shards' provenance.
+results::StudyDefinition whole_study_of(const std::string& shard_path) {
+  results::StudyDefinition shard = results::Store::open(shard_path, results::Store::Access::ReadOnly).definition();
+  spec::SweepSpec spec = execute::stored_spec(shard.provenance, shard_path);
+  execute::require_same_model(spec, shard.provenance, shard_path);
+  simulate::TrajectoryLayout layout = shard.trajectory_layout;
+  layout.muscle_names = shard.muscle_names;
+  results::StudyDefinition whole = execute::make_study_definition(spec, plan::make_plan(spec), layout, shard.provenance.tool_version);
+  whole.provenance = shard.provenance;
+  return whole;
+}
+
+int merge_shards(const MergeCommandOptions& o) {
+  results::MergeOptions options;
+  options.partial = o.partial;
+  results::MergeSummary summary = results::merge_stores(o.out_file, whole_study_of(o.shard_files.front()), o.shard_files, options);
+  spdlog::info("merged {} shard stores into {}: {} levels and {} tasks", o.shard_files.size(), o.out_file, summary.levels_committed,
+               summary.tasks_committed);
+  if (summary.levels_missing + summary.tasks_missing > 0)
+    spdlog::warn("{} levels and {} tasks are pending in {}: `stancesweep resume {}` runs them", summary.levels_missing, summary.tasks_missing,
+                 o.out_file, o.out_file);
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void add_merge_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("merge", "Join the shard stores of one study (run --shard) into one store, as if run on one machine");
+  auto o = std::make_shared<MergeCommandOptions>();
+  cmd->add_option("OUT", o->out_file, "New results store (.h5); an existing file is refused")->required();
+  cmd->add_option("SHARD", o->shard_files, "Shard stores of the study, in any order")->required();
+  cmd->add_flag("--partial", o->partial, "Write the store even if shards are missing or unfinished: their work stays pending for `resume`");
+  cmd->callback([&action, o] {
+    action = [o] { return merge_shards(*o); };
+  });
+}
+
+}  // namespace stancesweep::cli
