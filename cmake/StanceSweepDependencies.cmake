@@ -17,6 +17,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyxml2 CONFIG REQUIRED)
+# OpenMPI (libopenmpi-dev) for run --mpi; required, so every build can run a study across nodes.
+find_package(MPI REQUIRED COMPONENTS C)
 
 add_library(stancesweep_hdf5 INTERFACE)
 target_include_directories(stancesweep_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

@@ -15,6 +15,11 @@ target_link_libraries(ss_physics PUBLIC ss_spec PRIVATE ss_optimize ss_simulate 
 add_library(ss_execute STATIC execute/study_definition.cpp execute/work.cpp execute/result_writer.cpp execute/progress.cpp
             execute/executor.cpp execute/tsan_handoff.cpp execute/interrupt.cpp execute/stored_study.cpp execute/simulation_json.cpp)
 target_link_libraries(ss_execute PUBLIC ss_spec ss_results TBB::tbb nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog fmt::fmt)
+# A sweep across the ranks of an MPI job (OpenMPI, Debian libopenmpi-dev).
+add_library(ss_mpi STATIC execute/mpi_messages.cpp execute/mpi_run.cpp)
+target_link_libraries(ss_mpi PUBLIC ss_execute PRIVATE MPI::MPI_C TBB::tbb spdlog::spdlog)
+# The C API only: mpi.h would otherwise pull in the deprecated C++ bindings.
+target_compile_definitions(ss_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 # oneTBB 2021.8's flow-graph tasks destroy themselves through a static downcast
 # (detail/_flow_graph_impl.h:368, graph_task finalisation) that UBSan's vptr check
 # reports on every task; the code is TBB's, inlined into executor.cpp only.
@@ -25,8 +30,8 @@ endif()
 add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/json_inputs.cpp cli/model_info.cpp cli/validate.cpp)
 target_sources(ss_cli PRIVATE cli/status.cpp cli/query.cpp)
 target_link_libraries(ss_cli PUBLIC ss_results)
-target_sources(ss_cli PRIVATE cli/run.cpp cli/merge.cpp)
-target_link_libraries(ss_cli PUBLIC ss_execute ss_physics)
+target_sources(ss_cli PRIVATE cli/run.cpp cli/merge.cpp cli/mpi_command.cpp)
+target_link_libraries(ss_cli PUBLIC ss_execute ss_physics ss_mpi)
 
 target_link_libraries(ss_cli PUBLIC ss_spec ss_path)
 target_sources(ss_cli PRIVATE cli/stiffness.cpp)

@@ -13,6 +13,7 @@
 #include "results/store.h"
 #include "runner/cli/commands.h"
 #include "runner/cli/exit_codes.h"
+#include "runner/cli/mpi_command.h"
 #include "runner/cli/version.h"
 #include "runner/execute/executor.h"
 #include "runner/execute/interrupt.h"
@@ -35,6 +36,7 @@ struct SweepOptions {
   int threads = 0;
   bool dry_physics = false;
   std::string shard;  // K/N or auto; empty: the whole study
+  bool mpi = false;
 };
 
 struct ResumeOptions {
@@ -43,6 +45,7 @@ struct ResumeOptions {
   int threads = 0;
   bool retry_failed = false;
   bool dry_physics = false;
+  bool mpi = false;
 };
 
 struct SimulateOptions {
@@ -72,17 +75,16 @@ int session_exit_code(const execute::SessionSummary& summary, const results::Sto
   return store.level_counts().failed + store.task_counts().failed > 0 ? kExitTasksFailed : kExitSuccess;
 }
 
-int run_session(results::Store& store, const plan::Plan& plan, const runner::Physics& physics, const execute::Work& work, int threads) {
+int run_session(results::Store& store, const plan::Plan& plan, const runner::Physics& physics, const execute::Work& work,
+                const spec::SweepSpec& spec, SessionRunner& how) {
   std::unique_ptr<execute::ProgressReporter> progress = execute::make_progress_reporter(stderr);
-  execute::ExecuteOptions options;
-  options.threads = threads;
-  execute::SessionSummary summary = execute::execute(physics, plan, work, store, options, execute::interrupt_flag(), progress.get());
+  execute::SessionSummary summary = run_work(how, spec, physics, plan, work, store, execute::interrupt_flag(), progress.get());
   int code = session_exit_code(summary, store);
   store.close();
   return code;
 }
 
-int run_new_sweep(const SweepOptions& o, execute::Stages stages) {
+int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& how) {
   execute::InterruptHandler interrupt(kExitInterrupted);
   std::optional<plan::ShardIndex> shard;
   if (!o.shard.empty()) shard = plan::parse_shard(o.shard, "--shard");
@@ -94,7 +96,7 @@ int run_new_sweep(const SweepOptions& o, execute::Stages stages) {
   std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
   results::StudyDefinition study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
   results::Store store = results::Store::create(o.store_file, study);
-  return run_session(store, part, *physics, execute::pending_work(part, store, false, stages), o.threads);
+  return run_session(store, part, *physics, execute::pending_work(part, store, false, stages), spec, how);
 }
 
 // A shard's store holds part of the plan (docs/cluster.md): its session runs that part.
@@ -124,7 +126,7 @@ StudyToResume study_to_resume(const ResumeOptions& o, const results::Provenance&
   return {extended, true};
 }
 
-int resume_sweep(const ResumeOptions& o) {
+int resume_sweep(const ResumeOptions& o, SessionRunner& how) {
   execute::InterruptHandler interrupt(kExitInterrupted);
   results::Provenance stored = results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition().provenance;
   auto [spec, extends] = study_to_resume(o, stored);
@@ -139,7 +141,7 @@ int resume_sweep(const ResumeOptions& o) {
   execute::require_same_study(store.definition(), study, o.store_file);
   if (extends) spdlog::info("extended {} to {} levels and {} tasks", o.store_file, study.levels.size(), study.tasks.size());
   return run_session(store, part, *physics, execute::pending_work(part, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),
-                     o.threads);
+                     spec, how);
 }
 
 const plan::Config& find_config_or_fail(const plan::Plan& plan, const std::string& config_id, const std::string& spec_file) {
@@ -174,6 +176,16 @@ int simulate_one(const SimulateOptions& o) {
   return task && task->ok ? kExitSuccess : kExitTasksFailed;
 }
 
+void add_mpi_flag(CLI::App* cmd, bool& mpi) {
+  cmd->add_flag("--mpi", mpi, "Under mpirun: rank 0 writes the store, the other ranks compute (--threads each)");
+}
+
+// The command on this machine, or on every rank of an MPI job.
+int run_command(bool mpi, bool dry_physics, int threads, const std::function<int(SessionRunner&)>& command) {
+  SessionRunner how{threads, dry_physics, mpi};
+  return on_every_rank(how, [&] { return command(how); }, make_physics);
+}
+
 // Hidden: the stand-in physics of runner/physics.h, for tests and benchmarks.
 void add_dry_physics_flag(CLI::App* cmd, bool& dry_physics) {
   cmd->add_flag("--dry-physics", dry_physics, "Use the deterministic stand-in physics")->group("");
@@ -199,8 +211,11 @@ void add_sweep_command(CLI::App& app, Action& action, const char* name, const ch
   add_dry_physics_flag(cmd, o->dry_physics);
   cmd->add_option("--shard", o->shard,
                   "Only shard K of N of the study (K from 0), or auto: the task of a Slurm job array; `merge` joins the shard stores");
+  add_mpi_flag(cmd, o->mpi);
   cmd->callback([&action, o, stages] {
-    action = [o, stages] { return run_new_sweep(*o, stages); };
+    action = [o, stages] {
+      return run_command(o->mpi, o->dry_physics, o->threads, [&](SessionRunner& how) { return run_new_sweep(*o, stages, how); });
+    };
   });
 }
 
@@ -225,8 +240,9 @@ void add_resume_command(CLI::App& app, Action& action) {
   cmd->add_option("--spec", o->new_spec_file,
                   "Extend the study to this specification first; it may only add co-activation levels, displacements or muscle models");
   add_dry_physics_flag(cmd, o->dry_physics);
+  add_mpi_flag(cmd, o->mpi);
   cmd->callback([&action, o] {
-    action = [o] { return resume_sweep(*o); };
+    action = [o] { return run_command(o->mpi, o->dry_physics, o->threads, [&](SessionRunner& how) { return resume_sweep(*o, how); }); };
   });
 }
 

@@ -40,29 +40,6 @@ auto annotated(Body body) {
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// A physics that throws fails the one level or task, never the sweep.
-runner::LevelOutcome optimise_or_fail(const runner::Physics& physics, const plan::Level& level) {
-  try {
-    return physics.optimise(level);
-  } catch (const std::exception& e) {
-    runner::LevelOutcome failed;
-    failed.status = "exception";
-    failed.error = e.what();
-    return failed;
-  }
-}
-
-runner::TaskOutcome simulate_or_fail(const runner::Physics& physics, const plan::Config& config, const runner::LevelOutcome& level,
-                                     double displacement_m, const std::atomic<bool>& cancel) {
-  try {
-    return physics.simulate(config, level, displacement_m, cancel);
-  } catch (const std::exception& e) {
-    runner::TaskOutcome failed;
-    failed.error = e.what();
-    return failed;
-  }
-}
-
 // The flow graph of one session. Levels go through a serial optimisation node:
 // the physics serialises Ipopt itself, so a second optimisation in flight would
 // only hold a worker waiting. Each solved level puts its tasks into the
@@ -156,6 +133,28 @@ ProgressSnapshot snapshot(const results::Store& store, const Work& work, const C
 }
 
 }  // namespace
+
+runner::LevelOutcome optimise_or_fail(const runner::Physics& physics, const plan::Level& level) {
+  try {
+    return physics.optimise(level);
+  } catch (const std::exception& e) {
+    runner::LevelOutcome failed;
+    failed.status = "exception";
+    failed.error = e.what();
+    return failed;
+  }
+}
+
+runner::TaskOutcome simulate_or_fail(const runner::Physics& physics, const plan::Config& config, const runner::LevelOutcome& level,
+                                     double displacement_m, const std::atomic<bool>& cancel) {
+  try {
+    return physics.simulate(config, level, displacement_m, cancel);
+  } catch (const std::exception& e) {
+    runner::TaskOutcome failed;
+    failed.error = e.what();
+    return failed;
+  }
+}
 
 int all_cores() { return tbb::info::default_concurrency(); }
 

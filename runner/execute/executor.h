@@ -23,6 +23,12 @@ struct SessionSummary {
   bool interrupted = false;   // `cancel` was raised: in-flight work was abandoned
 };
 
+// The physics' outcome, or a failed one saying what it threw: a physics that
+// throws fails the one level or task, never the sweep.
+runner::LevelOutcome optimise_or_fail(const runner::Physics& physics, const plan::Level& level);
+runner::TaskOutcome simulate_or_fail(const runner::Physics& physics, const plan::Config& config, const runner::LevelOutcome& level,
+                                     double displacement_m, const std::atomic<bool>& cancel);
+
 // Every available core (tbb::info::default_concurrency, which honours the CPU affinity mask).
 int all_cores();
 

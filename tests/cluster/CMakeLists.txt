@@ -1,3 +1,9 @@
-# Running one study on many machines: shards, merge (label cluster).
+# Running one study on many machines: shards, merge and MPI (label cluster).
+add_library(ss_cluster_test_fixture STATIC cluster_fixture.cpp)
+target_link_libraries(ss_cluster_test_fixture PUBLIC ss_execute_test_fixture ss_results PRIVATE fmt::fmt)
+
 ss_add_test(test_cluster_shard_plan SOURCES shard_plan_test.cpp LIBS ss_spec ss_execute_test_fixture LABELS cluster)
-ss_add_test(test_cluster_merge_cli SOURCES merge_cli_test.cpp LIBS ss_execute_test_fixture ss_results fmt::fmt LABELS cluster)
+ss_add_test(test_cluster_merge_cli SOURCES merge_cli_test.cpp LIBS ss_cluster_test_fixture fmt::fmt LABELS cluster)
+# mpirun with 3 ranks on this machine (--oversubscribe: more ranks than cores).
+ss_add_test(test_cluster_mpi SOURCES mpi_test.cpp LIBS ss_cluster_test_fixture ss_mpi fmt::fmt LABELS cluster)
+target_compile_definitions(test_cluster_mpi PRIVATE MPIEXEC_EXECUTABLE="${MPIEXEC_EXECUTABLE}")

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "results/store.h"
+#include "tests/cluster/cluster_fixture.h"
 #include "tests/runner/execute/execute_fixture.h"
 #include "tests/support/test_paths.h"
 
@@ -14,27 +15,6 @@ namespace {
 
 // base, k300, k600 x hill, srs x 5 displacements: 30 tasks, 10 per level.
 const DryStudy kStudy{{300, 600}, {-0.2, -0.1, 0.0, 0.1, 0.2}, "[output]\ntrajectories = true\n"};
-
-std::string all_tables(const std::string& store_path) {
-  results::Store store = results::Store::open(store_path, results::Store::Access::ReadOnly);
-  std::string text;
-  for (const std::string& table : results::Store::table_names()) text += table + "\n" + result_csv(store, table);
-  return text;
-}
-
-// Every stored trajectory, bit for bit, as hex floats.
-std::string all_trajectories(const std::string& store_path) {
-  results::Store store = results::Store::open(store_path, results::Store::Access::ReadOnly);
-  std::string text;
-  for (const results::TaskRecord& task : store.tasks()) {
-    simulate::Trajectory t = store.trajectory(task.definition.task_id);
-    text += fmt::format("{} {}:", task.definition.task_id, t.samples);
-    for (const std::vector<double>* values : {&t.time_s, &t.q, &t.u, &t.com_m, &t.platform_m, &t.contact_force_N, &t.cop_m})
-      for (double v : *values) text += fmt::format(" {:a}", v);
-    text += "\n";
-  }
-  return text;
-}
 
 struct Study {
   std::string dir, spec;
