@@ -7,3 +7,9 @@ ss_add_test(test_cluster_merge_cli SOURCES merge_cli_test.cpp LIBS ss_cluster_te
 # mpirun with 3 ranks on this machine (--oversubscribe: more ranks than cores).
 ss_add_test(test_cluster_mpi SOURCES mpi_test.cpp LIBS ss_cluster_test_fixture ss_mpi fmt::fmt LABELS cluster)
 target_compile_definitions(test_cluster_mpi PRIVATE MPIEXEC_EXECUTABLE="${MPIEXEC_EXECUTABLE}")
+
+# A real single-node Slurm started by the script (as root): the job array, the dependent merge
+# job and the MPI job of examples/slurm/ give the one-machine store. About 40 s.
+add_test(NAME test_cluster_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:stancesweep> ${PROJECT_SOURCE_DIR}
+                                         ${MPIEXEC_EXECUTABLE})
+set_tests_properties(test_cluster_slurm PROPERTIES LABELS "cluster;slow" TIMEOUT 900)
