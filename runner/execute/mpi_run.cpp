@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <list>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -29,6 +30,10 @@ enum Tag : int { kStudy = 1, kWork = 2, kStop = 3, kReport = 4, kFinal = 5 };
 
 // Nothing arrived: the time a polling loop waits before it looks again.
 constexpr auto kIdlePoll = std::chrono::microseconds(200);
+// A worker holds enough items to keep each thread busy this long (at least 2, at most 256 per
+// thread): cheap items travel in large batches, simulations of seconds two per thread.
+constexpr double kHeldWorkPerThread_s = 0.02;
+constexpr std::size_t kMinHeldPerThread = 2, kMaxHeldPerThread = 256;
 // After an interruption, how long rank 0 waits for the workers' last results.
 constexpr auto kDrainTimeout = std::chrono::seconds(10);
 
@@ -36,9 +41,35 @@ void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
 }
 
-void send(const Bytes& bytes, int to, Tag tag) {
-  check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD), "send");
-}
+// Sends that do not wait for the receiver: rank 0 and a worker may send each other large
+// messages at once, which blocking sends would deadlock on. Each buffer lives until its send completes.
+class Outbox {
+ public:
+  void send(Bytes bytes, int to, Tag tag) {
+    pending_.push_back({std::move(bytes), MPI_REQUEST_NULL});
+    Pending& p = pending_.back();
+    check(MPI_Isend(p.bytes.data(), static_cast<int>(p.bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &p.request), "send");
+  }
+  // Forgets the sends that completed.
+  void progress() {
+    pending_.remove_if([](Pending& p) {
+      int done = 0;
+      check(MPI_Test(&p.request, &done, MPI_STATUS_IGNORE), "test");
+      return done != 0;
+    });
+  }
+  void wait_all() {
+    for (Pending& p : pending_) check(MPI_Wait(&p.request, MPI_STATUS_IGNORE), "wait");
+    pending_.clear();
+  }
+
+ private:
+  struct Pending {
+    Bytes bytes;
+    MPI_Request request;
+  };
+  std::list<Pending> pending_;
+};
 
 struct Message {
   int from = 0;
@@ -76,8 +107,9 @@ struct ItemRef {
 // Rank 0's state of one session: what is left to hand out, to whom what went.
 class Coordinator {
  public:
-  Coordinator(const plan::Plan& plan, const Work& work, const results::Store& store, ResultWriter& writer, int ranks)
+  Coordinator(const plan::Plan& plan, const Work& work, const results::Store& store, ResultWriter& writer, Outbox& outbox, int ranks)
       : plan_(plan),
+        outbox_(outbox),
         work_(work),
         writer_(writer),
         level_results_(plan.levels.size()),
@@ -107,7 +139,7 @@ class Coordinator {
   // Tells a worker to end (once); `abandon` makes it cancel what it holds.
   void stop(std::size_t w, bool abandon) {
     if (stop_sent_[w]) return;
-    send(Bytes{static_cast<char>(abandon ? 1 : 0)}, static_cast<int>(w), kStop);
+    outbox_.send(Bytes{static_cast<char>(abandon ? 1 : 0)}, static_cast<int>(w), kStop);
     stop_sent_[w] = true;
   }
   void stop_all(bool abandon) {
@@ -156,7 +188,7 @@ class Coordinator {
         --wanted_[w];
       }
       if (items.empty()) continue;
-      send(encode(items), static_cast<int>(w), kWork);
+      outbox_.send(encode(items), static_cast<int>(w), kWork);
       sent = true;
     }
     return sent;
@@ -197,6 +229,7 @@ class Coordinator {
   }
 
   const plan::Plan& plan_;
+  Outbox& outbox_;
   const Work& work_;
   ResultWriter& writer_;
   std::vector<std::optional<results::LevelResult>> level_results_;
@@ -242,8 +275,9 @@ Session::~Session() { MPI_Finalize(); }
 void send_study(const StudyMessage& study) {
   int ranks = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  Bytes bytes = encode(study);
-  for (int w = 1; w < ranks; ++w) send(bytes, w, kStudy);
+  Outbox sends;
+  for (int w = 1; w < ranks; ++w) sends.send(encode(study), w, kStudy);
+  sends.wait_all();
 }
 
 StudyMessage receive_study() { return decode_study(wait_for(0).bytes); }
@@ -261,8 +295,10 @@ SessionSummary coordinate(const plan::Plan& plan, const Work& work, results::Sto
   int ranks = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   spdlog::info("{} levels to optimise, {} tasks to simulate, on {} worker ranks", work.levels_to_optimise(), work.tasks_to_run(), ranks - 1);
-  Coordinator coordinator(plan, work, store, writer, ranks);
+  Outbox outbox;
+  Coordinator coordinator(plan, work, store, writer, outbox, ranks);
   while (!coordinator.finished() && !cancel.load() && coordinator.any_worker()) {
+    outbox.progress();
     bool acted = coordinator.dispatch();
     if (std::optional<Message> m = poll(MPI_ANY_SOURCE)) {
       coordinator.take(*m);
@@ -275,6 +311,7 @@ SessionSummary coordinate(const plan::Plan& plan, const Work& work, results::Sto
   coordinator.stop_all(!coordinator.finished());
   Clock::time_point drain_start = Clock::now();
   while (coordinator.any_worker() && (!cancel.load() || Clock::now() - drain_start < kDrainTimeout)) {
+    outbox.progress();
     if (std::optional<Message> m = poll(MPI_ANY_SOURCE))
       coordinator.take(*m);
     else
@@ -287,12 +324,19 @@ SessionSummary coordinate(const plan::Plan& plan, const Work& work, results::Sto
     store.close();
     MPI_Abort(MPI_COMM_WORLD, 3);
   }
+  outbox.wait_all();
   return summary;
 }
 
 void serve(const runner::Physics& physics, const plan::Plan& plan, int threads, std::atomic<bool>& cancel) {
   int n = threads > 0 ? threads : all_cores();
-  const std::size_t capacity = 2 * static_cast<std::size_t>(n);  // items held: every thread busy, as many queued
+  // Items held: from the mean cost of the items done so far (kHeldWorkPerThread_s).
+  std::atomic<std::int64_t> busy_ns{0}, finished{0};
+  auto capacity = [&] {
+    double mean_s = finished.load() > 0 ? static_cast<double>(busy_ns.load()) * 1e-9 / static_cast<double>(finished.load()) : 1.0;
+    double per_thread = std::clamp(kHeldWorkPerThread_s / std::max(mean_s, 1e-9), double(kMinHeldPerThread), double(kMaxHeldPerThread));
+    return static_cast<std::size_t>(per_thread) * static_cast<std::size_t>(n);
+  };
   std::unordered_map<std::string, std::size_t> level_index;
   std::unordered_map<std::int64_t, std::size_t> task_index;
   for (std::size_t l = 0; l < plan.levels.size(); ++l) level_index.emplace(plan.levels[l].level_id, l);
@@ -306,19 +350,21 @@ void serve(const runner::Physics& physics, const plan::Plan& plan, int threads, 
   tbb::global_control pool(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n) + 1);
   tbb::task_arena arena(n, 0);
   tbb::task_group group;
+  Outbox sends;
   bool stopped = false;
   while (!stopped && !cancel.load()) {
+    sends.progress();
     WorkerReport report;
     {
       std::lock_guard lock(mutex);
       std::swap(report, outbox);
     }
-    std::size_t busy = held.load() + asked;
-    report.wanted = busy < capacity ? capacity - busy : 0;
+    std::size_t busy = held.load() + asked, limit = capacity();
+    report.wanted = busy < limit ? limit - busy : 0;
     bool acted = false;
     // Ask again once half the capacity is free, or at once when idle.
-    if (!report.levels.empty() || !report.tasks.empty() || report.wanted >= capacity / 2 || busy == 0) {
-      send(encode(report), 0, kReport);
+    if (!report.levels.empty() || !report.tasks.empty() || report.wanted >= limit / 2 || busy == 0) {
+      sends.send(encode(report), 0, kReport);
       asked += report.wanted;
       acted = true;
     }
@@ -336,7 +382,10 @@ void serve(const runner::Physics& physics, const plan::Plan& plan, int threads, 
           std::size_t t = item.is_level ? 0 : task_index.at(item.task_id);
           arena.execute([&, item = std::move(item), l, t] {
             group.run([&, item, l, t] {
+              Clock::time_point start = Clock::now();
               run_item(physics, plan, item, l, t, cancel, outbox, mutex);
+              busy_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+              ++finished;
               --held;
             });
           });
@@ -347,11 +396,12 @@ void serve(const runner::Physics& physics, const plan::Plan& plan, int threads, 
   }
   arena.execute([&] { group.wait(); });
   std::lock_guard lock(mutex);
-  send(encode(outbox), 0, kFinal);
+  sends.send(encode(outbox), 0, kFinal);
   // Interrupted here first: rank 0 answers the final report with kStop; wait for it so nothing is left unreceived.
   if (!stopped)
     while (wait_for(0).tag != kStop) {
     }
+  sends.wait_all();
 }
 
 }  // namespace stancesweep::execute::mpi
