@@ -108,6 +108,19 @@ TEST(ShardMerge, ShardResumesOnlyItsOwnPart) {
   EXPECT_EQ(all_tables(s.dir + "/merged.h5"), all_tables(s.dir + "/one.h5"));
 }
 
+// The tree of merges of docs/cluster.md: partial merges of subsets, then a merge of those.
+TEST(ShardMerge, MergedStoresMergeAgainIntoTheOneMachineStore) {
+  Study s = make_study("merge-tree");
+  ASSERT_EQ(run_stancesweep(fmt::format("run '{}' -o '{}/one.h5' --dry-physics", s.spec, s.dir)).exit_code, 0);
+  for (std::size_t k = 0; k < 4; ++k) ASSERT_EQ(run_shard(s, k, 4).exit_code, 0);
+  ASSERT_EQ(merge(s, "left.h5", shard_list(s, {0, 1}), "--partial").exit_code, 0);
+  ASSERT_EQ(merge(s, "right.h5", shard_list(s, {2, 3}), "--partial").exit_code, 0);
+  CommandResult root = merge(s, "merged.h5", fmt::format("'{}/left.h5' '{}/right.h5'", s.dir, s.dir));
+  ASSERT_EQ(root.exit_code, 0) << root.err;
+  EXPECT_EQ(all_tables(s.dir + "/merged.h5"), all_tables(s.dir + "/one.h5"));
+  EXPECT_EQ(all_trajectories(s.dir + "/merged.h5"), all_trajectories(s.dir + "/one.h5"));
+}
+
 TEST(ShardMerge, MoreShardsThanTasksIsRefused) {
   Study s = make_study("merge-too-many");
   CommandResult r = run_shard(s, 0, 31);
