@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "core/common/input_error.h"
 #include "results/store.h"
 #include "runner/cli/commands.h"
 #include "runner/cli/exit_codes.h"
+#include "runner/cli/mpi_command.h"
 #include "runner/cli/version.h"
 #include "runner/execute/executor.h"
 #include "runner/execute/interrupt.h"
@@ -19,6 +21,7 @@
 #include "runner/execute/stored_study.h"
 #include "runner/execute/study_definition.h"
 #include "runner/execute/work.h"
+#include "runner/plan/shard.h"
 #include "runner/spec/joined.h"
 #include "runner/spec/spec_reader.h"
 
@@ -32,6 +35,8 @@ struct SweepOptions {
   std::vector<std::string> overrides;
   int threads = 0;
   bool dry_physics = false;
+  std::string shard;  // K/N or auto; empty: the whole study
+  bool mpi = false;
 };
 
 struct ResumeOptions {
@@ -40,6 +45,7 @@ struct ResumeOptions {
   int threads = 0;
   bool retry_failed = false;
   bool dry_physics = false;
+  bool mpi = false;
 };
 
 struct SimulateOptions {
@@ -69,25 +75,40 @@ int session_exit_code(const execute::SessionSummary& summary, const results::Sto
   return store.level_counts().failed + store.task_counts().failed > 0 ? kExitTasksFailed : kExitSuccess;
 }
 
-int run_session(results::Store& store, const plan::Plan& plan, const runner::Physics& physics, const execute::Work& work, int threads) {
+int run_session(results::Store& store, const plan::Plan& plan, const runner::Physics& physics, const execute::Work& work,
+                const spec::SweepSpec& spec, SessionRunner& how) {
   std::unique_ptr<execute::ProgressReporter> progress = execute::make_progress_reporter(stderr);
-  execute::ExecuteOptions options;
-  options.threads = threads;
-  execute::SessionSummary summary = execute::execute(physics, plan, work, store, options, execute::interrupt_flag(), progress.get());
+  execute::SessionSummary summary = run_work(how, spec, physics, plan, work, store, execute::interrupt_flag(), progress.get());
   int code = session_exit_code(summary, store);
   store.close();
   return code;
 }
 
-int run_new_sweep(const SweepOptions& o, execute::Stages stages) {
+int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& how) {
   execute::InterruptHandler interrupt(kExitInterrupted);
+  std::optional<plan::ShardIndex> shard;
+  if (!o.shard.empty()) shard = plan::parse_shard(o.shard, "--shard");
   spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
   refuse_existing_store(o.store_file);
   plan::Plan plan = plan::make_plan(spec);
+  plan::Plan part = shard ? plan::shard_of(plan, *shard, "--shard") : plan;
+  // The physics is built for the whole plan, so a shard's numbers are the whole study's.
   std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
-  results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
+  results::StudyDefinition study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
   results::Store store = results::Store::create(o.store_file, study);
-  return run_session(store, plan, *physics, execute::pending_work(plan, store, false, stages), o.threads);
+  return run_session(store, part, *physics, execute::pending_work(part, store, false, stages), spec, how);
+}
+
+// A shard's store holds part of the plan (docs/cluster.md): its session runs that part.
+plan::Plan part_in_store(const plan::Plan& plan, const results::Store& store) {
+  std::vector<std::int64_t> ids;
+  for (const results::TaskDefinition& task : store.definition().tasks) ids.push_back(task.task_id);
+  if (ids.size() >= plan.tasks.size()) return plan;
+  try {
+    return plan::restrict_to_tasks(plan, ids);
+  } catch (const std::out_of_range&) {
+    return plan;  // not part of this plan: require_same_study says how they differ
+  }
 }
 
 struct StudyToResume {
@@ -105,7 +126,7 @@ StudyToResume study_to_resume(const ResumeOptions& o, const results::Provenance&
   return {extended, true};
 }
 
-int resume_sweep(const ResumeOptions& o) {
+int resume_sweep(const ResumeOptions& o, SessionRunner& how) {
   execute::InterruptHandler interrupt(kExitInterrupted);
   results::Provenance stored = results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition().provenance;
   auto [spec, extends] = study_to_resume(o, stored);
@@ -115,10 +136,12 @@ int resume_sweep(const ResumeOptions& o) {
   results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
   results::Store store =
       extends ? results::Store::extend(o.store_file, study) : results::Store::open(o.store_file, results::Store::Access::ReadWrite);
+  plan::Plan part = extends ? plan : part_in_store(plan, store);
+  if (part.tasks.size() < plan.tasks.size()) study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
   execute::require_same_study(store.definition(), study, o.store_file);
   if (extends) spdlog::info("extended {} to {} levels and {} tasks", o.store_file, study.levels.size(), study.tasks.size());
-  return run_session(store, plan, *physics, execute::pending_work(plan, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),
-                     o.threads);
+  return run_session(store, part, *physics, execute::pending_work(part, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),
+                     spec, how);
 }
 
 const plan::Config& find_config_or_fail(const plan::Plan& plan, const std::string& config_id, const std::string& spec_file) {
@@ -153,6 +176,16 @@ int simulate_one(const SimulateOptions& o) {
   return task && task->ok ? kExitSuccess : kExitTasksFailed;
 }
 
+void add_mpi_flag(CLI::App* cmd, bool& mpi) {
+  cmd->add_flag("--mpi", mpi, "Under mpirun: rank 0 writes the store, the other ranks compute (--threads each)");
+}
+
+// The command on this machine, or on every rank of an MPI job.
+int run_command(bool mpi, bool dry_physics, int threads, const std::function<int(SessionRunner&)>& command) {
+  SessionRunner how{threads, dry_physics, mpi};
+  return on_every_rank(how, [&] { return command(how); }, make_physics);
+}
+
 // Hidden: the stand-in physics of runner/physics.h, for tests and benchmarks.
 void add_dry_physics_flag(CLI::App* cmd, bool& dry_physics) {
   cmd->add_flag("--dry-physics", dry_physics, "Use the deterministic stand-in physics")->group("");
@@ -176,8 +209,13 @@ void add_sweep_command(CLI::App& app, Action& action, const char* name, const ch
   add_threads_option(cmd, o->threads);
   add_set_option(cmd, o->overrides);
   add_dry_physics_flag(cmd, o->dry_physics);
+  cmd->add_option("--shard", o->shard,
+                  "Only shard K of N of the study (K from 0), or auto: the task of a Slurm job array; `merge` joins the shard stores");
+  add_mpi_flag(cmd, o->mpi);
   cmd->callback([&action, o, stages] {
-    action = [o, stages] { return run_new_sweep(*o, stages); };
+    action = [o, stages] {
+      return run_command(o->mpi, o->dry_physics, o->threads, [&](SessionRunner& how) { return run_new_sweep(*o, stages, how); });
+    };
   });
 }
 
@@ -202,8 +240,9 @@ void add_resume_command(CLI::App& app, Action& action) {
   cmd->add_option("--spec", o->new_spec_file,
                   "Extend the study to this specification first; it may only add co-activation levels, displacements or muscle models");
   add_dry_physics_flag(cmd, o->dry_physics);
+  add_mpi_flag(cmd, o->mpi);
   cmd->callback([&action, o] {
-    action = [o] { return resume_sweep(*o); };
+    action = [o] { return run_command(o->mpi, o->dry_physics, o->threads, [&](SessionRunner& how) { return resume_sweep(*o, how); }); };
   });
 }
 
