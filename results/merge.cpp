@@ -34,7 +34,8 @@ bool same_stiffness(const JointStiffness& a, const JointStiffness& b) {
 // Everything but the wall time, bit for bit.
 bool same_result(const LevelResult& a, const LevelResult& b) {
   return a.ok == b.ok && a.opt_status == b.opt_status && a.error == b.error && a.iterations == b.iterations && same_bits(a.objective, b.objective) &&
-         same_bits(a.max_constraint_violation, b.max_constraint_violation) && same_bits(a.max_activation, b.max_activation) &&
+         same_bits(a.max_constraint_violation, b.max_constraint_violation) && same_bits(a.kkt_residual, b.kkt_residual) &&
+         a.converged == b.converged && a.muscles_at_bounds == b.muscles_at_bounds && same_bits(a.max_activation, b.max_activation) &&
          same_stiffness(a.achieved_srs, b.achieved_srs) && same_stiffness(a.achieved_hill, b.achieved_hill) &&
          same_values(a.activations, b.activations) && same_values(a.tendon_forces_N, b.tendon_forces_N);
 }

@@ -93,6 +93,9 @@ void put_level(Writer& w, const results::LevelResult& l) {
   w.put(l.iterations);
   w.put(l.objective);
   w.put(l.max_constraint_violation);
+  w.put(l.kkt_residual);
+  w.put(l.converged);
+  w.put(l.muscles_at_bounds);
   w.put(l.max_activation);
   put_stiffness(w, l.achieved_srs);
   put_stiffness(w, l.achieved_hill);
@@ -110,6 +113,9 @@ results::LevelResult get_level(Reader& r) {
   l.iterations = r.get<std::int64_t>();
   l.objective = r.get<double>();
   l.max_constraint_violation = r.get<double>();
+  l.kkt_residual = r.get<double>();
+  l.converged = r.get<bool>();
+  l.muscles_at_bounds = r.get<std::int64_t>();
   l.max_activation = r.get<double>();
   l.achieved_srs = get_stiffness(r);
   l.achieved_hill = get_stiffness(r);

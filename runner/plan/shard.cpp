@@ -89,6 +89,9 @@ Plan restrict_to_tasks(const Plan& plan, const std::vector<std::int64_t>& task_i
     }
   if (found != wanted.size()) throw std::out_of_range("restrict_to_tasks: a task id is not in the plan");
   Plan part;
+  // Every variant is kept, so Level::variant indexes stay valid.
+  part.axes = plan.axes;
+  part.variants = plan.variants;
   std::vector<std::size_t> level_index(plan.levels.size()), config_index(plan.configs.size());
   for (std::size_t l = 0; l < plan.levels.size(); ++l)
     if (level_used[l]) {

@@ -45,6 +45,9 @@ TEST(MpiMessages, ResultsTravelBitForBit) {
   level.opt_status = "Solve_Succeeded";
   level.objective = 0.1 + 0.2;
   level.max_activation = std::numeric_limits<double>::denorm_min();
+  level.kkt_residual = 2.5e-14;
+  level.converged = true;
+  level.muscles_at_bounds = 11;
   level.activations = {0.25, std::nan("0x5")};  // a NaN payload is kept too
   level.achieved_srs.knee_Nm_per_rad = -0.0;
   report.levels.push_back(level);
@@ -66,6 +69,9 @@ TEST(MpiMessages, ResultsTravelBitForBit) {
   ASSERT_EQ(back.tasks.size(), 1u);
   EXPECT_EQ(mpi::encode(back), mpi::encode(report));  // every field, every bit
   EXPECT_EQ(back.levels[0].objective, 0.1 + 0.2);
+  EXPECT_EQ(back.levels[0].kkt_residual, 2.5e-14);
+  EXPECT_TRUE(back.levels[0].converged);
+  EXPECT_EQ(back.levels[0].muscles_at_bounds, 11);
   EXPECT_TRUE(std::signbit(back.levels[0].achieved_srs.knee_Nm_per_rad));
   EXPECT_EQ(back.tasks[0].error, task.error);
   EXPECT_EQ(back.tasks[0].trajectory.bos_vertices, task.trajectory.bos_vertices);

@@ -96,5 +96,21 @@ TEST(RestrictToTasks, RefusesForeignIds) {
   EXPECT_EQ(plan::restrict_to_tasks(whole, {}).levels.size(), 0u);
 }
 
+TEST(ShardOf, APlanWithAxesKeepsItsVariantsAndAxes) {
+  DryStudy study;
+  study.extra_toml += "[rig.contact]\nstiffness = [1e7, 1e8]\n";
+  plan::Plan whole = study_plan(study);
+  ASSERT_EQ(whole.variants.size(), 2u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    plan::Plan part = plan::shard_of(whole, {k, 3}, "--shard");
+    EXPECT_EQ(part.variants.size(), whole.variants.size());
+    EXPECT_EQ(part.axes.size(), whole.axes.size());
+    for (const plan::Level& l : part.levels) {
+      ASSERT_LT(l.variant, part.variants.size());
+      EXPECT_NE(plan::find_level(whole, l.level_id), nullptr);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace stancesweep::test
