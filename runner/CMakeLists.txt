@@ -32,6 +32,11 @@ target_link_libraries(ss_cli PUBLIC ss_spec ss_path)
 target_sources(ss_cli PRIVATE cli/stiffness.cpp)
 target_link_libraries(ss_cli PUBLIC ss_stiffness)
 target_sources(ss_cli PRIVATE cli/report.cpp cli/protocol.cpp)
+# export and export-model: OpenSim motions and the stance model as .osim.
+add_library(ss_motion_file STATIC cli/motion_file.cpp)
+target_link_libraries(ss_motion_file PUBLIC ss_common stancesweep_flags PRIVATE fmt::fmt)
+target_sources(ss_cli PRIVATE cli/export.cpp cli/task_selector.cpp cli/output_file.cpp)
+target_link_libraries(ss_cli PUBLIC ss_motion_file ss_simulate ss_multibody)
 target_link_libraries(ss_cli PUBLIC ss_report ss_rig ss_optimize)
 target_link_libraries(ss_cli PUBLIC ss_model stancesweep_flags CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE stancesweep_simbody PkgConfig::IPOPT TBB::tbb stancesweep_hdf5)

@@ -15,6 +15,9 @@ void add_report_command(CLI::App& app, Action& action);
 void add_protocol_command(CLI::App& app, Action& action);
 void add_stiffness_command(CLI::App& app, Action& action);
 void add_validate_command(CLI::App& app, Action& action);
+// runner/cli/export.cpp
+void add_export_command(CLI::App& app, Action& action);
+void add_export_model_command(CLI::App& app, Action& action);
 // runner/cli/run.cpp
 void add_run_command(CLI::App& app, Action& action);
 void add_optimize_command(CLI::App& app, Action& action);

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   cli::add_optimize_command(app, action);
   cli::add_resume_command(app, action);
   cli::add_simulate_command(app, action);
+  cli::add_export_command(app, action);
+  cli::add_export_model_command(app, action);
 
   try {
     app.parse(argc, argv);
