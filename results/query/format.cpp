@@ -17,6 +17,10 @@ Format parse_format(std::string_view name) {
 
 namespace {
 
+// 63-bit ids (task_id) lose digits in readers that hold numbers as doubles
+// (JavaScript, MATLAB, Excel): JSON and CSV give them as text.
+bool is_identifier(const Column& c) { return c.kind == ColumnKind::Int64 && c.name.ends_with("_id"); }
+
 std::string cell(const Column& c, std::size_t row) {
   switch (c.kind) {
     case ColumnKind::Float64: return fmt::format("{}", std::get<std::vector<double>>(c.values)[row]);
@@ -27,8 +31,8 @@ std::string cell(const Column& c, std::size_t row) {
   return {};
 }
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+std::string csv_field(const std::string& text, bool always_quoted = false) {
+  if (!always_quoted && text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string quoted = "\"";
   for (char ch : text) {
     if (ch == '"') quoted += '"';
@@ -40,15 +44,16 @@ std::string csv_field(const std::string& text) {
 
 std::string render_csv(const Table& table) {
   std::string out;
-  auto line = [&](auto field_of) {
+  auto line = [&](auto field_of, bool header) {
     for (std::size_t i = 0; i < table.columns().size(); ++i) {
       if (i > 0) out += ',';
-      out += csv_field(field_of(table.columns()[i]));
+      const Column& c = table.columns()[i];
+      out += csv_field(field_of(c), !header && is_identifier(c));
     }
     out += "\n";
   };
-  line([](const Column& c) { return c.name; });
-  for (std::size_t row = 0; row < table.rows(); ++row) line([row](const Column& c) { return cell(c, row); });
+  line([](const Column& c) { return c.name; }, true);
+  for (std::size_t row = 0; row < table.rows(); ++row) line([row](const Column& c) { return cell(c, row); }, false);
   return out;
 }
 
@@ -58,7 +63,9 @@ nlohmann::ordered_json json_value(const Column& c, std::size_t row) {
       double v = std::get<std::vector<double>>(c.values)[row];
       return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
     }
-    case ColumnKind::Int64: return std::get<std::vector<std::int64_t>>(c.values)[row];
+    case ColumnKind::Int64:
+      if (is_identifier(c)) return cell(c, row);
+      return std::get<std::vector<std::int64_t>>(c.values)[row];
     case ColumnKind::Bool: return std::get<std::vector<std::int64_t>>(c.values)[row] != 0;
     case ColumnKind::String: return std::get<std::vector<std::string>>(c.values)[row];
   }
@@ -78,11 +85,17 @@ std::string render_json(const Table& table) {
 
 bool right_aligned(const Column& c) { return c.kind == ColumnKind::Float64 || c.kind == ColumnKind::Int64; }
 
+// For a terminal: numbers to 6 significant digits (csv and json keep every digit).
+std::string table_cell(const Column& c, std::size_t row) {
+  if (c.kind == ColumnKind::Float64) return fmt::format("{:.6g}", std::get<std::vector<double>>(c.values)[row]);
+  return cell(c, row);
+}
+
 std::string render_table(const Table& table) {
   std::vector<std::size_t> widths;
   for (const Column& c : table.columns()) {
     std::size_t width = c.name.size();
-    for (std::size_t row = 0; row < table.rows(); ++row) width = std::max(width, cell(c, row).size());
+    for (std::size_t row = 0; row < table.rows(); ++row) width = std::max(width, table_cell(c, row).size());
     widths.push_back(width);
   }
   std::string out;
@@ -99,7 +112,7 @@ std::string render_table(const Table& table) {
     out += text + "\n";
   };
   line([](const Column& c) { return c.name; });
-  for (std::size_t row = 0; row < table.rows(); ++row) line([row](const Column& c) { return cell(c, row); });
+  for (std::size_t row = 0; row < table.rows(); ++row) line([row](const Column& c) { return table_cell(c, row); });
   return out;
 }
 

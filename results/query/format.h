@@ -1,8 +1,10 @@
 #pragma once
 // How `stancesweep query` prints a table. Every format names the columns
-// exactly as the store does. Numbers are printed in the shortest form that
-// reads back to the same double; NaN is "nan" in table and CSV, null in JSON;
-// bool columns are true/false.
+// exactly as the store does. CSV and JSON print numbers in the shortest form
+// that reads back to the same double, the table format to 6 significant
+// digits; NaN is "nan" in table and CSV, null in JSON;
+// bool columns are true/false. Integer id columns (task_id) are text in JSON
+// ("4242606186048501907") and quoted in CSV, so no reader rounds them.
 #include <string>
 #include <string_view>
 

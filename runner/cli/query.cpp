@@ -1,4 +1,5 @@
 #include <iostream>
+#include <optional>
 
 #include "results/query/format.h"
 #include "results/query/select.h"
@@ -16,6 +17,8 @@ struct QueryOptions {
   std::string where;
   std::string columns;
   std::string format = "table";
+  std::string sort;
+  std::optional<std::size_t> limit;
 };
 
 int run_query(const QueryOptions& o) {
@@ -26,6 +29,8 @@ int run_query(const QueryOptions& o) {
   results::Table table = store.table(o.table);
   std::vector<std::size_t> rows = results::query::matching_rows(table, filter);
   std::vector<std::string> columns = results::query::choose_columns(table, o.columns);
+  results::query::sort_rows(table, results::query::parse_sort(table, o.sort), rows);
+  if (o.limit && rows.size() > *o.limit) rows.resize(*o.limit);
   std::cout << results::query::render(table.select(rows, columns), results::query::parse_format(o.format));
   return kExitSuccess;
 }
@@ -38,9 +43,12 @@ void add_query_command(CLI::App& app, Action& action) {
   cmd->add_option("STORE", o->store, "Results store (.h5)")->required();
   cmd->add_option("--table", o->table, "Table to print")->required()->check(CLI::IsMember(results::Store::table_names()));
   cmd->add_option("--where", o->where,
-                  "Comparisons (== != < <= > >=) joined by 'and', e.g. 'muscle_model == \"srs\" and target_knee_stiffness >= 600'; "
-                  "values are numbers, \"text\", true/false or nan");
+                  "Comparisons (== != < <= > >=, in (...), not in (...)) combined with and, or and parentheses, e.g. "
+                  "'muscle_model == \"srs\" and (target_knee_stiffness >= 600 or is_base == true)'; values are numbers, \"text\", "
+                  "true/false or nan");
   cmd->add_option("--columns", o->columns, "Comma-separated columns to print (default: all, in store order)");
+  cmd->add_option("--sort", o->sort, "Order rows by these comma-separated columns, each COL, COL:asc or COL:desc (NaN last; default: store order)");
+  cmd->add_option("--limit", o->limit, "Print at most N rows (after --where and --sort)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--format", o->format, "Output format")
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(results::query::kFormatNames), std::end(results::query::kFormatNames))))
       ->capture_default_str();

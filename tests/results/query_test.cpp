@@ -70,12 +70,47 @@ TEST(QueryWhere, SyntaxErrorsSayWhereAndWhat) {
   EXPECT_NE(where_error("muscle_model").find("expected a comparison operator"), std::string::npos);
   EXPECT_NE(where_error("fell ==").find("expected a value"), std::string::npos);
   EXPECT_NE(where_error("muscle_model == \"srs").find("no closing \""), std::string::npos);
-  EXPECT_NE(where_error("fell == 1 or fell == 0").find("at character 11"), std::string::npos);
-  EXPECT_NE(where_error("fell == 1 or fell == 0").find("joined by 'and' only"), std::string::npos);
-  EXPECT_NE(where_error("fell == 1 and").find("expected a column name, found the end"), std::string::npos);
-  EXPECT_NE(where_error("(fell == 1)").find("unexpected character '('"), std::string::npos);
+  EXPECT_NE(where_error("fell == 1 fell == 0").find("at character 11"), std::string::npos);
+  EXPECT_NE(where_error("fell == 1 fell == 0").find("expected 'and', 'or' or the end of the expression"), std::string::npos);
+  EXPECT_NE(where_error("fell == 1 and").find("expected a column name or '(', found the end"), std::string::npos);
+  EXPECT_NE(where_error("(fell == 1").find("expected ')' to close the '(' at character 1"), std::string::npos);
+  EXPECT_NE(where_error("fell == 1)").find("found ')'"), std::string::npos);
+  EXPECT_NE(where_error("fell in 1").find("expected '(' and a list of values after 'in'"), std::string::npos);
+  EXPECT_NE(where_error("fell in (1 2)").find("expected ',' or ')'"), std::string::npos);
+  EXPECT_NE(where_error("fell not 1").find("expected 'in' after 'fell not'"), std::string::npos);
   EXPECT_NE(where_error("task_id == 1.2.3").find("'1.2.3' is not a number"), std::string::npos);
-  EXPECT_NE(where_error("target_knee_stiffness < nan").find("nan can only be compared with == or !="), std::string::npos);
+  EXPECT_NE(where_error("target_knee_stiffness < nan").find("nan can only be compared with ==, != or in"), std::string::npos);
+}
+
+TEST(QueryWhere, OrAndParenthesesCombineWithAndBindingTighter) {
+  EXPECT_EQ(rows_where("muscle_model == \"srs\" or target_knee_stiffness > 800"), (std::vector<std::size_t>{0, 2, 3}));
+  EXPECT_EQ(rows_where("fell == true and muscle_model == \"srs\" or target_knee_stiffness == 450"), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(rows_where("fell == true and (muscle_model == \"srs\" or target_knee_stiffness == 450)"), (std::vector<std::size_t>{0}));
+  EXPECT_EQ(rows_where("((fell == 0)) OR task_id == 4"), (std::vector<std::size_t>{1, 2, 3}));
+}
+
+TEST(QueryWhere, InAndNotInTestMembership) {
+  EXPECT_EQ(rows_where("target_knee_stiffness in (450, 900, nan)"), (std::vector<std::size_t>{1, 2, 3}));
+  EXPECT_EQ(rows_where("muscle_model not in (\"srs\")"), (std::vector<std::size_t>{1, 3}));
+  EXPECT_EQ(rows_where("task_id in (2, 4) and fell IN (true)"), (std::vector<std::size_t>{3}));
+  EXPECT_EQ(rows_where("task_id in (9007199254740993)"), (std::vector<std::size_t>{0})) << "integers stay exact in lists";
+  EXPECT_NE(where_error("muscle_model in (\"srs\", 3)").find("holds text"), std::string::npos);
+}
+
+TEST(QuerySort, OrdersByKeysInEitherDirectionWithNanLast) {
+  Table t = sample_table();
+  std::vector<std::size_t> rows{0, 1, 2, 3};
+  sort_rows(t, parse_sort(t, "target_knee_stiffness:desc"), rows);
+  EXPECT_EQ(rows, (std::vector<std::size_t>{3, 0, 1, 2}));
+  sort_rows(t, parse_sort(t, "target_knee_stiffness"), rows);
+  EXPECT_EQ(rows, (std::vector<std::size_t>{1, 0, 3, 2}));
+  sort_rows(t, parse_sort(t, "muscle_model, task_id:desc"), rows);
+  EXPECT_EQ(rows, (std::vector<std::size_t>{3, 1, 0, 2}));
+  std::vector<std::size_t> unchanged{2, 0, 3, 1};
+  sort_rows(t, parse_sort(t, ""), unchanged);
+  EXPECT_EQ(unchanged, (std::vector<std::size_t>{2, 0, 3, 1})) << "no keys: order kept";
+  EXPECT_THROW(parse_sort(t, "nope"), InputError);
+  EXPECT_THROW(parse_sort(t, "fell:down"), InputError);
 }
 
 TEST(QueryWhere, UnknownColumnsAndWrongValueKindsAreNamed) {
@@ -103,19 +138,28 @@ TEST(QueryColumns, ChoosesInTheOrderGivenAndNamesUnknownOnes) {
 TEST(QueryFormat, CsvQuotesWhatNeedsQuotingAndNamesColumnsExactly) {
   std::string csv = render(sample_table(), Format::Csv);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "task_id,muscle_model,target_knee_stiffness,fell,error");
-  EXPECT_NE(csv.find("\n2,hill,450,false,\"bad, \"\"worse\"\"\"\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("3,srs,nan,false,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n\"2\",hill,450,false,\"bad, \"\"worse\"\"\"\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\"3\",srs,nan,false,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n\"9007199254740993\","), std::string::npos) << "ids are quoted text, every digit kept\n" << csv;
   EXPECT_NE(csv.find("\"line\nbreak\""), std::string::npos) << csv;
 }
 
 TEST(QueryFormat, JsonHasOneObjectPerRowWithNullForNaN) {
   auto rows = nlohmann::ordered_json::parse(render(sample_table(), Format::Json));
   ASSERT_EQ(rows.size(), 4u);
-  EXPECT_EQ(rows[0]["task_id"].get<std::int64_t>(), 9007199254740993);
+  // Ids as text: a JSON reader holding numbers as doubles would read 9007199254740992.
+  EXPECT_EQ(rows[0]["task_id"], "9007199254740993");
   EXPECT_TRUE(rows[2]["target_knee_stiffness"].is_null());
   EXPECT_EQ(rows[1]["error"], "bad, \"worse\"");
   EXPECT_EQ(rows[3]["fell"], true);
   EXPECT_EQ(rows[0].begin().key(), "task_id") << "keys keep the column order";
+}
+
+TEST(QueryFormat, TheTableFormatRoundsToSixSignificantDigits) {
+  Table t("t");
+  t.add_column("x", ColumnKind::Float64, 0).values = std::vector<double>{0.1 + 0.2, 123456789.0, NAN};
+  t.add_column("task_id", ColumnKind::Int64, 0).values = std::vector<std::int64_t>{9007199254740993, 1, 2};
+  EXPECT_EQ(render(t, Format::Table), "          x           task_id\n        0.3  9007199254740993\n1.23457e+08                 1\n        nan                 2\n");
 }
 
 TEST(QueryFormat, NumbersReadBackToTheSameDouble) {
