@@ -11,20 +11,26 @@ namespace stancesweep::cli {
 
 namespace {
 
-nlohmann::json read_json_object(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, "cannot open the file");
+// `argument` is the JSON text itself when it starts with '{', otherwise a file.
+// Errors name the file, or the option (`source`) for inline text.
+nlohmann::json read_json_object(const std::string& argument, const std::string& source, std::string& where) {
+  const bool inline_text = argument.find_first_not_of(" \t\n") != std::string::npos && argument[argument.find_first_not_of(" \t\n")] == '{';
+  where = inline_text ? source : argument;
+  std::string text = argument;
+  if (!inline_text) {
+    std::ifstream in(argument);
+    if (!in) throw InputError({argument, 0, ""}, "cannot open the file (give a file, or the JSON object itself starting with '{')");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann reports a byte offset; count lines up to it for the message.
-    std::ifstream again(path);
-    std::string text((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
-    int line = 1 + int(std::count(text.begin(), text.begin() + std::min(text.size(), std::size_t(e.byte)), '\n'));
-    throw InputError({path, line, ""}, fmt::format("malformed JSON: {}", e.what()));
+    int line = inline_text ? 0 : 1 + int(std::count(text.begin(), text.begin() + std::min(text.size(), std::size_t(e.byte)), '\n'));
+    throw InputError({where, line, ""}, fmt::format("malformed JSON: {}", e.what()));
   }
-  if (!j.is_object()) throw InputError({path, 0, ""}, "expected a JSON object of name: number pairs");
+  if (!j.is_object()) throw InputError({where, 0, ""}, "expected a JSON object of name: number pairs");
   return j;
 }
 
@@ -35,9 +41,10 @@ double number_at(const nlohmann::json& value, const std::string& path, const std
 
 }  // namespace
 
-std::map<int, double> read_pose_file(const std::string& path, const model::Model& model) {
+std::map<int, double> read_pose_file(const std::string& argument, const model::Model& model) {
   std::map<int, double> pose;
-  const nlohmann::json j = read_json_object(path);  // items() must not outlive the object
+  std::string path;
+  const nlohmann::json j = read_json_object(argument, "--pose", path);  // items() must not outlive the object
   for (const auto& [name, value] : j.items()) {
     auto c = model.find_coordinate(name);
     if (!c) throw InputError({path, 0, name}, "not a coordinate of the model");
@@ -51,8 +58,9 @@ std::map<int, double> read_pose_file(const std::string& path, const model::Model
   return pose;
 }
 
-std::vector<double> read_activations_file(const std::string& path, const model::Model& model, double fallback) {
-  nlohmann::json j = read_json_object(path);
+std::vector<double> read_activations_file(const std::string& argument, const model::Model& model, double fallback) {
+  std::string path;
+  nlohmann::json j = read_json_object(argument, "--activations", path);
   std::vector<double> a(model.muscles.size(), fallback);
   auto checked = [&](const std::string& key, const nlohmann::json& value) {
     double v = number_at(value, path, key);

@@ -14,6 +14,8 @@ using namespace stancesweep;
 int main(int argc, char** argv) {
   CLI::App app{"StanceSweep: parallel, resumable standing-balance perturbation sweeps", "stancesweep"};
   app.require_subcommand(0, 1);
+  // Global options (--log-level) are accepted after the subcommand too.
+  app.fallthrough();
   bool show_version = false;
   std::string log_level = "warn";
   app.add_flag("--version", show_version, "Print the version and the versions of Simbody, Ipopt, TBB and HDF5");

@@ -1,4 +1,4 @@
-// stancesweep report STORE.h5 -o report.html [--task ID] [--format html|svg] [--model FILE]
+// stancesweep report STORE.h5 -o report.html [--task CONFIG@D|ID] [--format html|svg] [--model FILE]
 #include "results/report/report.h"
 
 #include <fmt/format.h>
@@ -12,6 +12,7 @@
 #include "core/rig/posture.h"
 #include "runner/cli/commands.h"
 #include "runner/cli/exit_codes.h"
+#include "runner/cli/task_selector.h"
 #include "runner/cli/version.h"
 #include "runner/spec/sha256.h"
 #include "runner/spec/spec_reader.h"
@@ -26,7 +27,7 @@ struct ReportCommandOptions {
   std::string store;
   std::string output;
   std::string format = "html";
-  std::optional<std::int64_t> task_id;
+  TaskSelector task;
   std::string model_file;  // empty: the model the store names
 };
 
@@ -77,7 +78,9 @@ report::MuscleGroupsInfo muscle_groups_for(const results::Store& store, const st
 
 int run_report(const ReportCommandOptions& o) {
   results::Store store = results::Store::open(o.store, results::Store::Access::ReadOnly);
-  report::ReportOptions options{o.task_id, muscle_groups_for(store, o.model_file), stancesweep_version()};
+  std::optional<std::int64_t> task_id;
+  if (o.task.given()) task_id = resolve_task(o.task, store.definition(), o.store);
+  report::ReportOptions options{task_id, muscle_groups_for(store, o.model_file), stancesweep_version()};
   report::Report r = report::build_report(store, std::move(options));
   if (o.format == "svg") {
     std::vector<std::string> files = report::write_report_svgs(r, o.output);
@@ -96,7 +99,7 @@ void add_report_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<ReportCommandOptions>();
   cmd->add_option("STORE", o->store, "Results store (.h5)")->required();
   cmd->add_option("-o,--output", o->output, "The HTML file to write; with --format svg, the folder for the SVG files")->required();
-  cmd->add_option("--task", o->task_id, "Task whose COM and base of support are plotted over time (default: the first task that fell)");
+  add_task_options(cmd, o->task, "Task whose COM and base of support are plotted over time (default: the first task that fell)");
   cmd->add_option("--format", o->format, "html: one page; svg: one <plot-id>.svg per plot, for papers")
       ->check(CLI::IsMember({"html", "svg"}))
       ->capture_default_str();

@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <toml++/toml.h>
 
 #include "core/common/input_error.h"
 #include "results/store.h"
 #include "runner/cli/commands.h"
 #include "runner/cli/exit_codes.h"
+#include "runner/cli/output_file.h"
 #include "runner/cli/version.h"
 #include "runner/execute/executor.h"
 #include "runner/execute/interrupt.h"
@@ -32,11 +34,13 @@ struct SweepOptions {
   std::vector<std::string> overrides;
   int threads = 0;
   bool dry_physics = false;
+  bool resume = false;  // run: continue STORE when it exists
 };
 
 struct ResumeOptions {
   std::string store_file;
   std::string new_spec_file;
+  std::vector<std::string> new_spec_overrides;  // run --resume: its --set overrides
   int threads = 0;
   bool retry_failed = false;
   bool dry_physics = false;
@@ -79,7 +83,15 @@ int run_session(results::Store& store, const plan::Plan& plan, const runner::Phy
   return code;
 }
 
+int resume_sweep(const ResumeOptions& o);
+
 int run_new_sweep(const SweepOptions& o, execute::Stages stages) {
+  std::error_code unreadable;
+  if (o.resume && (std::filesystem::exists(o.store_file, unreadable) || unreadable)) {
+    // Run or resume: the store continues, extended when SPEC adds axis values.
+    ResumeOptions r{o.store_file, o.spec_file, o.overrides, o.threads, false, o.dry_physics};
+    return resume_sweep(r);
+  }
   execute::InterruptHandler interrupt(kExitInterrupted);
   spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
   refuse_existing_store(o.store_file);
@@ -95,11 +107,66 @@ struct StudyToResume {
   bool extends = false;  // the store must be extended to it first
 };
 
+// The recorded spec_file is as it was given to run; when that was relative, the
+// folder it was relative to is found again from the store's absolute model
+// path: the one from which the specification's model.file leads to it. Then a
+// relative model.file resolves as it did when the sweep started, from any folder.
+results::Provenance located(results::Provenance p) {
+  namespace fs = std::filesystem;
+  if (fs::path(p.spec_file).is_absolute()) return p;
+  std::optional<std::string> file;
+  try {
+    file = toml::parse(p.effective_toml)["model"]["file"].value<std::string>();
+  } catch (const toml::parse_error&) {
+    return p;  // stored_spec reports it
+  }
+  if (!file || fs::path(*file).is_absolute()) return p;
+  const fs::path relative = fs::path(*file).lexically_normal();
+  fs::path folder = fs::path(p.model_file).parent_path();
+  const fs::path model_folder = relative.parent_path(), spec_folder = fs::path(p.spec_file).parent_path();
+  std::vector<fs::path> parts(model_folder.begin(), model_folder.end());
+  // The spec's own folder names where they are known; a ".." only needs some name to undo.
+  std::vector<fs::path> spec_parts(spec_folder.begin(), spec_folder.end());
+  for (auto part = parts.rbegin(); part != parts.rend(); ++part) {
+    if (*part == "..") {
+      folder /= spec_parts.empty() ? fs::path("spec-folder") : spec_parts.back();
+      if (!spec_parts.empty()) spec_parts.pop_back();
+    } else if (*part != "." && folder.filename() == *part) {
+      folder = folder.parent_path();
+    } else if (*part != ".") {
+      return p;  // the model path does not end as model.file says
+    }
+  }
+  if ((folder / relative).lexically_normal() != fs::path(p.model_file).lexically_normal()) return p;
+  p.spec_file = (folder / fs::path(p.spec_file).filename()).string();
+  return p;
+}
+
+// A specification file edited since the sweep started is not silently ignored.
+void refuse_edited_spec_file(const results::Provenance& stored, const std::string& store_path) {
+  std::error_code missing;
+  if (!std::filesystem::is_regular_file(stored.spec_file, missing)) return;  // gone: the store holds the study
+  std::string sha256;
+  try {
+    sha256 = spec::read_spec_file(stored.spec_file, stored.overrides).sha256;
+  } catch (const InputError&) {
+    sha256 = "(it does not read as a specification now)";
+  }
+  if (sha256 == stored.spec_sha256) return;
+  throw InputError({store_path, 0, "study/spec_sha256"},
+                   fmt::format("the specification file {} has changed since this sweep started (SHA-256 {}, the store's study {}): "
+                               "resume STORE --spec {} extends the study to it (only added axis values), or restore the file",
+                               stored.spec_file, sha256, stored.spec_sha256, stored.spec_file));
+}
+
 // The store's own study, or the one of --spec when that only adds axis values.
 StudyToResume study_to_resume(const ResumeOptions& o, const results::Provenance& stored) {
   spec::SweepSpec spec = execute::stored_spec(stored, o.store_file);
-  if (o.new_spec_file.empty()) return {spec, false};
-  spec::SweepSpec extended = spec::read_spec_file(o.new_spec_file);
+  if (o.new_spec_file.empty()) {
+    refuse_edited_spec_file(stored, o.store_file);
+    return {spec, false};
+  }
+  spec::SweepSpec extended = spec::read_spec_file(o.new_spec_file, o.new_spec_overrides);
   if (extended.sha256 == spec.sha256) return {spec, false};
   execute::require_only_added_axis_values(spec, extended);
   return {extended, true};
@@ -107,7 +174,7 @@ StudyToResume study_to_resume(const ResumeOptions& o, const results::Provenance&
 
 int resume_sweep(const ResumeOptions& o) {
   execute::InterruptHandler interrupt(kExitInterrupted);
-  results::Provenance stored = results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition().provenance;
+  results::Provenance stored = located(results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition().provenance);
   auto [spec, extends] = study_to_resume(o, stored);
   execute::require_same_model(spec, stored, o.store_file);
   plan::Plan plan = plan::make_plan(spec);
@@ -129,12 +196,6 @@ const plan::Config& find_config_or_fail(const plan::Plan& plan, const std::strin
                    fmt::format("the specification has no configuration '{}'; it has {}", config_id, spec::joined(ids, ", ")));
 }
 
-void write_json_file(const std::string& path, const nlohmann::json& document) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << document.dump(1) << "\n";
-  if (!out) throw InputError({path, 0, "-o"}, "cannot write the output file");
-}
-
 int simulate_one(const SimulateOptions& o) {
   execute::InterruptHandler interrupt(kExitInterrupted);
   spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
@@ -149,7 +210,8 @@ int simulate_one(const SimulateOptions& o) {
   std::optional<runner::TaskOutcome> task;
   if (solved.ok) task = physics->simulate(config, solved, o.displacement_m, execute::interrupt_flag());
   if (execute::interrupt_flag().load()) return kExitInterrupted;
-  write_json_file(o.out_file, execute::simulation_json(plan, config, o.displacement_m, physics->layout(), solved, task ? &*task : nullptr));
+  write_output(o.out_file,
+               execute::simulation_json(plan, config, o.displacement_m, physics->layout(), solved, task ? &*task : nullptr).dump(1) + "\n");
   return task && task->ok ? kExitSuccess : kExitTasksFailed;
 }
 
@@ -172,7 +234,11 @@ void add_sweep_command(CLI::App& app, Action& action, const char* name, const ch
   auto* cmd = app.add_subcommand(name, description);
   auto o = std::make_shared<SweepOptions>();
   cmd->add_option("SPEC", o->spec_file, "Sweep specification (TOML)")->required();
-  cmd->add_option("-o,--output", o->store_file, "New results store (.h5); an existing file is refused")->required();
+  cmd->add_option("-o,--output", o->store_file, "New results store (.h5); an existing file is refused unless --resume")->required();
+  if (stages == execute::Stages::OptimisationAndSimulation)
+    cmd->add_flag("--resume", o->resume,
+                  "Run or resume: an existing STORE of this study continues (extended when SPEC only adds axis values); "
+                  "a complete one is left as it is");
   add_threads_option(cmd, o->threads);
   add_set_option(cmd, o->overrides);
   add_dry_physics_flag(cmd, o->dry_physics);
@@ -213,7 +279,7 @@ void add_simulate_command(CLI::App& app, Action& action) {
   cmd->add_option("SPEC", o->spec_file, "Sweep specification (TOML)")->required();
   cmd->add_option("--config", o->config_id, "Configuration id, e.g. srs-k300 or hill-base")->required();
   cmd->add_option("--displacement", o->displacement_m, "Platform displacement D (m)")->required();
-  cmd->add_option("-o,--output", o->out_file, "Output JSON file (overwritten)")->required();
+  cmd->add_option("-o,--output", o->out_file, "Output JSON file (overwritten); - for stdout")->required();
   add_set_option(cmd, o->overrides);
   add_dry_physics_flag(cmd, o->dry_physics);
   cmd->callback([&action, o] {

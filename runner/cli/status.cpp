@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "results/store.h"
 #include "results/write_lock.h"
@@ -34,17 +35,52 @@ std::string status_report(const results::Store& store, bool writer_active) {
   return out;
 }
 
+nlohmann::ordered_json stage_json(const results::StageCounts& c) {
+  return {{"total", c.total}, {"done", c.done}, {"pending", c.pending}, {"failed", c.failed}};
+}
+
+// The text report's facts, for scripts and workflow managers.
+std::string status_json(const results::Store& store, bool writer_active) {
+  results::StoreMetadata meta = store.metadata();
+  results::StudyDefinition study = store.definition();
+  std::vector<std::string> problems = store.health_problems();
+  const results::StageCounts levels = store.level_counts(), tasks = store.task_counts();
+  nlohmann::ordered_json j = {
+      {"store", store.path()},
+      {"tool_version", meta.tool_version},
+      {"format_version", meta.format_version},
+      {"created_utc", meta.created_utc},
+      {"updated_utc", meta.updated_utc.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(meta.updated_utc)},
+      {"spec_file", study.provenance.spec_file},
+      {"spec_sha256", study.provenance.spec_sha256},
+      {"model_file", study.provenance.model_file},
+      {"model_sha256", study.provenance.model_sha256},
+      {"writer_active", writer_active},
+      {"levels", stage_json(levels)},
+      {"tasks", stage_json(tasks)},
+      {"complete", levels.pending + tasks.pending == 0 && levels.failed + tasks.failed == 0},
+      {"healthy", problems.empty()},
+      {"problems", problems},
+  };
+  return j.dump(2) + "\n";
+}
+
 }  // namespace
 
 void add_status_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("status", "Counts of levels and tasks done / pending / failed, and whether the store is healthy");
   auto store_file = std::make_shared<std::string>();
+  auto format = std::make_shared<std::string>("text");
   cmd->add_option("STORE", *store_file, "Results store (.h5)")->required();
-  cmd->callback([&action, store_file] {
-    action = [store_file] {
+  cmd->add_option("--format", *format, "text, or json (one object: provenance, counts per stage, complete, healthy, problems)")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  cmd->callback([&action, store_file, format] {
+    action = [store_file, format] {
       // A store that does not open and validate is reported as bad input (exit 2).
       results::Store store = results::Store::open(*store_file, results::Store::Access::ReadOnly);
-      std::cout << status_report(store, results::has_active_writer(*store_file));
+      bool writer = results::has_active_writer(*store_file);
+      std::cout << (*format == "json" ? status_json(store, writer) : status_report(store, writer));
       return kExitSuccess;
     };
   });

@@ -179,10 +179,11 @@ void add_stiffness_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"hill", "srs"}))
       ->capture_default_str();
   cmd->add_option("--pose,--posture", o->pose_file,
-                  "JSON object: coordinate name -> value in rad (m for translations); others at their defaults");
+                  "JSON object (a file, or inline: '{\"knee_angle_r\": -0.5}'): coordinate name -> value in rad (m for translations); "
+                  "others at their defaults");
   cmd->add_option("--activations", o->activations_file,
-                  "JSON object: muscle name -> activation in [0, 1], or {\"*\": a}; default: every muscle at its "
-                  "minimum activation");
+                  "JSON object (a file, or inline: '{\"*\": 0.2}'): muscle name -> activation in [0, 1], or {\"*\": a}; default: "
+                  "every muscle at its minimum activation");
   cmd->add_option("--tendon", o->tendon, "compliant: fibre-tendon equilibrium; rigid: tendon at its slack length")
       ->check(CLI::IsMember({"compliant", "rigid"}))
       ->capture_default_str();

@@ -69,7 +69,7 @@ std::int64_t resolve_task(const TaskSelector& selector, const results::StudyDefi
   if (!id) throw InputError({"", 0, "--task"}, fmt::format("'{}': expected CONFIG@D (e.g. srs-k300@0.1) or a task id", selector.task));
   for (const results::TaskDefinition& t : study.tasks)
     if (t.task_id == *id) return *id;
-  throw InputError({store_path, 0, "--task"}, fmt::format("the study has no task with id {}", *id));
+  throw InputError({store_path, 0, "--task"}, fmt::format("the study has no task {} (a task id; CONFIG@D names a task by its configuration and displacement)", *id));
 }
 
 std::string task_key(const results::TaskDefinition& task) { return fmt::format("{}@{}", task.config_id, task.displacement_m); }

@@ -77,7 +77,8 @@ json task_json(const runner::TaskOutcome& t, const simulate::TrajectoryLayout& l
 
 json simulation_json(const plan::Plan& plan, const plan::Config& config, double displacement_m, const simulate::TrajectoryLayout& layout,
                      const runner::LevelOutcome& level, const runner::TaskOutcome* task) {
-  json out = {{"task_id", plan::task_id_for(config.config_id, displacement_m)},
+  // The 63-bit id as text: JSON readers that hold numbers as doubles would round it.
+  json out = {{"task_id", std::to_string(plan::task_id_for(config.config_id, displacement_m))},
               {"config_id", config.config_id},
               {"muscle_model", spec::to_string(config.muscle_model)},
               {"level_id", plan.levels[config.level].level_id},

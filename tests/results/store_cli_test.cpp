@@ -75,6 +75,24 @@ TEST(StatusCommand, CountsEachStageOfAPartialStoreTruthfully) {
   EXPECT_NE(r.out.find("sha256 " + p.study.provenance.spec_sha256), std::string::npos) << r.out;
 }
 
+TEST(StatusCommand, JsonFormatGivesTheSameCountsForScripts) {
+  PartialStore p = partial_store("status-json");
+  test::CommandResult r = test::run_stancesweep("status " + shell_quoted(p.path) + " --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  auto counts = [](const nlohmann::json& c) {
+    return StageCounts{c["total"].get<std::size_t>(), c["done"].get<std::size_t>(), c["pending"].get<std::size_t>(),
+                       c["failed"].get<std::size_t>()};
+  };
+  expect_counts(counts(j["levels"]), p.levels, r.out);
+  expect_counts(counts(j["tasks"]), p.tasks, r.out);
+  EXPECT_EQ(j["healthy"], true);
+  EXPECT_EQ(j["complete"], false);
+  EXPECT_EQ(j["writer_active"], false);
+  EXPECT_EQ(j["spec_sha256"], p.study.provenance.spec_sha256);
+  EXPECT_TRUE(j["problems"].empty());
+}
+
 TEST(StatusCommand, SaysWhenASweepIsWritingTheStore) {
   PartialStore p = partial_store("status-writer");
   Store writer = Store::open(p.path, Store::Access::ReadWrite);
@@ -158,6 +176,25 @@ TEST(QueryCommand, WhereAndColumnsSelectRowsAndColumns) {
   EXPECT_EQ(static_cast<std::size_t>(std::count(r.out.begin(), r.out.end(), '\n')), p.tasks.pending + 1) << r.out;
 }
 
+TEST(QueryCommand, SortAndLimitPickTheRowsInOrder) {
+  PartialStore p = partial_store("query-sort");
+  test::CommandResult r = test::run_stancesweep("query " + shell_quoted(p.path) +
+                                                " --table tasks --format json --columns task_id,displacement "
+                                                "--where 'status in (\"done\", \"failed\")' --sort displacement:desc,task_id --limit 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto rows = nlohmann::json::parse(r.out);
+  ASSERT_EQ(rows.size(), 3u);
+  std::vector<std::pair<double, std::int64_t>> committed;
+  Store store = Store::open(p.path, Store::Access::ReadOnly);
+  for (const TaskRecord& t : store.tasks())
+    if (t.state.status != RowStatus::Pending) committed.emplace_back(-t.definition.displacement_m, t.definition.task_id);
+  std::sort(committed.begin(), committed.end());
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(rows[i]["displacement"].get<double>(), -committed[i].first);
+    EXPECT_EQ(rows[i]["task_id"], std::to_string(committed[i].second)) << "ids are text in JSON";
+  }
+}
+
 TEST(QueryCommand, BadArgumentsAreExitCode2WithAClearMessage) {
   PartialStore p = partial_store("query-errors");
   std::string store = shell_quoted(p.path);
@@ -165,7 +202,9 @@ TEST(QueryCommand, BadArgumentsAreExitCode2WithAClearMessage) {
       {"--table tasks --where 'muscle_model = \"srs\"'", "--where: at character 14"},
       {"--table tasks --where 'muscel == \"srs\"'", "no column 'muscel'"},
       {"--table tasks --where 'muscle_model == 3'", "holds text"},
-      {"--table tasks --where 'fell == 1 or fell == 0'", "joined by 'and' only"},
+      {"--table tasks --where 'fell == 1 or (fell == 0'", "expected ')' to close"},
+      {"--table tasks --sort nope", "--sort: the tasks table has no column 'nope'"},
+      {"--table tasks --limit -1", "--limit"},
       {"--table tasks --where 'error == \"unterminated'", "no closing"},
       {"--table tasks --columns task_id,nope", "--columns: the tasks table has no column 'nope'"},
       {"--table nope", "--table"},

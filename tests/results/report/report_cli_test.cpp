@@ -2,6 +2,7 @@
 // and bad --task values are bad input (exit 2) and write nothing, --task and
 // --format svg do what they say, and a store missing parts (trajectories, its
 // model) still gives a report that says what is missing.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -96,6 +97,20 @@ TEST(ReportCommand, TheChosenTaskIsTheOnePlottedOverTime) {
   EXPECT_EQ(data["balance_task"]["task_id"].get<std::int64_t>(), standing->definition.task_id);
   EXPECT_EQ(data["balance_task"]["chosen_because"], "chosen with --task");
   EXPECT_EQ(data["plots"]["plot-balance-ap"]["series"][0]["points"].size(), store.trajectory(standing->definition.task_id).samples);
+}
+
+TEST(ReportCommand, TheTaskMayBeNamedByItsConfigurationAndDisplacement) {
+  results::Store store = results::Store::open(complete_store().store_path, results::Store::Access::ReadOnly);
+  const results::TaskDefinition task = store.definition().tasks.back();
+  const std::string key = fmt::format("{}@{}", task.config_id, task.displacement_m);
+  for (const std::string& how : {"--task " + key, fmt::format("--config {} --displacement {}", task.config_id, task.displacement_m)}) {
+    std::string output = temp_dir("report-cli-task-key") + "/r.html";
+    CommandResult r = report(complete_store().store_path, output, how);
+    ASSERT_EQ(r.exit_code, 0) << how << ": " << r.err;
+    EXPECT_EQ(data_of(output)["balance_task"]["task_id"].get<std::int64_t>(), task.task_id) << how;
+  }
+  std::string output = temp_dir("report-cli-task-key-bad") + "/r.html";
+  expect_bad_input(report(complete_store().store_path, output, "--task " + task.config_id + "@9.5"), output, "no task at D = 9.5 m");
 }
 
 TEST(ReportCommand, SvgFormatWritesEachPlotOfThePageAsAFile) {

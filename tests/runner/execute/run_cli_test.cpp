@@ -224,8 +224,9 @@ TEST(ResumeCommand, RefusesAStoreWhoseModelChanged) {
   EXPECT_EQ(read(s.store).task_counts().pending, 4u);
 }
 
-// A relative specification path is relative to the folder the sweep was started in.
-TEST(ResumeCommand, ResolvesARelativeSpecificationFromTheStartingFolder) {
+// A relative specification path was relative to the folder the sweep was started
+// in; the store's absolute model path finds that folder again from anywhere.
+TEST(ResumeCommand, ResumesAStoreOfARelativeSpecificationFromAnyFolder) {
   std::string dir = temp_dir("cli-relative");
   std::filesystem::create_directories(dir + "/study/models");
   std::filesystem::copy_file(source_path("models/gait2354.osim"), dir + "/study/models/leg.osim");
@@ -235,11 +236,55 @@ TEST(ResumeCommand, ResolvesARelativeSpecificationFromTheStartingFolder) {
   };
   ASSERT_EQ(in_folder(dir, "optimize study/sweep.toml -o store.h5 --dry-physics"), 0);
   std::filesystem::create_directories(dir + "/elsewhere");
-  CommandResult elsewhere = run_stancesweep("resume '" + dir + "/store.h5' --dry-physics");
-  EXPECT_EQ(elsewhere.exit_code, 2);
-  EXPECT_NE(elsewhere.err.find("resume from the folder the sweep was started in"), std::string::npos) << elsewhere.err;
-  EXPECT_EQ(in_folder(dir, "resume store.h5 --dry-physics"), 0);
+  EXPECT_EQ(in_folder(dir + "/elsewhere", "resume ../store.h5 --dry-physics"), 0);
   EXPECT_EQ(read(dir + "/store.h5").task_counts().done, 2u);
+  EXPECT_EQ(in_folder(dir, "resume store.h5 --dry-physics"), 0) << "from the starting folder too";
+}
+
+TEST(ResumeCommand, RefusesASpecificationFileEditedSinceTheSweepStartedUnlessGivenAsSpec) {
+  CliSweep s = make_sweep("cli-edited-spec", {{300}, {0.0, 0.1}});
+  ASSERT_EQ(run_stancesweep("optimize '" + s.spec + "' -o '" + s.store + "' --dry-physics").exit_code, 0);
+  const std::string original = read_text(s.spec);
+  write_text(s.spec, original + "\n[simulation]\nt_end_s = 3.0\n");
+  CommandResult edited = resume(s);
+  EXPECT_EQ(edited.exit_code, 2);
+  EXPECT_NE(edited.err.find("has changed since this sweep started"), std::string::npos) << edited.err;
+  EXPECT_EQ(read(s.store).task_counts().pending, 8u) << "nothing ran";
+  CommandResult as_spec = resume(s, "--spec '" + s.spec + "'");
+  EXPECT_EQ(as_spec.exit_code, 2) << "--spec applies the extend rules";
+  EXPECT_NE(as_spec.err.find("simulation.t_end_s"), std::string::npos) << as_spec.err;
+  write_dry_spec(s.dir, "study.toml", {{300}, {0.0, 0.1, 0.2}});
+  CommandResult extended = resume(s, "--spec '" + s.spec + "'");
+  EXPECT_EQ(extended.exit_code, 0) << extended.err;
+  EXPECT_EQ(read(s.store).task_counts().done, 12u);
+  EXPECT_EQ(resume(s).exit_code, 0) << "the store's study is now the file's";
+}
+
+TEST(RunCommand, ResumeRunsOrResumesAndIsIdempotent) {
+  CliSweep s = make_sweep("cli-run-resume", {{300}, {0.0, 0.1}});
+  CommandResult first = run(s, "--resume");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_EQ(read(s.store).task_counts().done, 8u);  // base and k300 x hill and srs x 2 displacements
+  std::map<std::int64_t, std::int64_t> counts = commit_counts(s.store);
+  CommandResult again = run(s, "--resume");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(summary_of(again)["session_tasks"]["planned"], 0);
+  EXPECT_EQ(commit_counts(s.store), counts) << "nothing is run twice";
+  EXPECT_EQ(run(s).exit_code, 2) << "without --resume an existing store is still refused";
+  write_dry_spec(s.dir, "study.toml", {{300}, {0.0, 0.1, 0.2}});
+  CommandResult wider = run(s, "--resume");
+  EXPECT_EQ(wider.exit_code, 0) << wider.err;
+  EXPECT_EQ(read(s.store).task_counts().done, 12u) << "a SPEC that adds displacements extends the store";
+}
+
+TEST(SimulateCommand, DashWritesTheJsonToStdout) {
+  CliSweep s = make_sweep("cli-simulate-stdout", {{300}, {0.1}});
+  CommandResult r = run_stancesweep("simulate '" + s.spec + "' --config srs-k300 --displacement 0.1 -o - --dry-physics --log-level error");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["config_id"], "srs-k300");
+  EXPECT_TRUE(j["task_id"].is_string()) << "63-bit ids are text in JSON";
+  EXPECT_FALSE(std::filesystem::exists("-"));
 }
 
 TEST(OptimizeCommand, SolvesOnlyTheLevelsAndResumeRunsTheTasks) {
@@ -268,7 +313,7 @@ TEST(SimulateCommand, WritesTheSweepsOutcomeAndTheTrajectoryAsJson) {
   EXPECT_TRUE(j["level"]["ok"].get<bool>());
   EXPECT_EQ(j["level"]["activations"].size(), 54u);
   // The same numbers as the sweep's task.
-  results::TaskRecord task = read(s.store).task(j["task_id"].get<std::int64_t>());
+  results::TaskRecord task = read(s.store).task(std::stoll(j["task_id"].get<std::string>()));
   EXPECT_EQ(task.definition.config_id, "srs-k300");
   EXPECT_EQ(j["task"]["time_to_fall_s"].get<double>(), task.result.time_to_fall_s);
   const nlohmann::json& trajectory = j["task"]["trajectory"];

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/runner/spec/spec_texts.h"
 
 namespace stancesweep {
@@ -150,6 +152,38 @@ TEST(ValidateCli, AMissingSpecificationFileIsBadInput) {
   auto r = test::run_stancesweep("validate /nonexistent/spec.toml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/nonexistent/spec.toml"), std::string::npos) << r.err;
+}
+
+TEST(ValidateCli, JsonFormatGivesTheSummaryInFullAndErrorsAsJson) {
+  auto r = test::run_stancesweep("validate " + shell_quoted(test::source_path("examples/thesis.toml")) + " --format json --set " +
+                                 shell_quoted("model.file=" + test::reference_model_file()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_EQ(j["levels"].size(), 17u) << "every level, not the abbreviated list";
+  EXPECT_EQ(j["configurations"].size(), 34u);
+  EXPECT_EQ(j["tasks"], 714);
+  EXPECT_EQ(j["model"]["muscles"], 54);
+  EXPECT_EQ(j["spec_sha256"].get<std::string>().size(), 64u);
+
+  std::string spec = test::temp_dir("validate-json-bad") + "/spec.toml";
+  test::write_text(spec, "[model]\n" + model_line() + "\n[perturbation]\ndisplacements_m = \"far\"\n");
+  r = test::run_stancesweep("validate " + shell_quoted(spec) + " --format json");
+  EXPECT_EQ(r.exit_code, 2);
+  nlohmann::json bad = nlohmann::json::parse(r.out);
+  EXPECT_EQ(bad["valid"], false);
+  ASSERT_EQ(bad["errors"].size(), 1u);
+  EXPECT_EQ(bad["errors"][0]["file"], spec);
+  EXPECT_NE(bad["errors"][0]["key"].get<std::string>().find("displacements_m"), std::string::npos) << r.out;
+  EXPECT_FALSE(bad["errors"][0]["message"].get<std::string>().empty());
+}
+
+TEST(ValidateCli, GlobalOptionsMayFollowTheCommand) {
+  auto r = test::run_stancesweep("validate " + shell_quoted(test::source_path("examples/quick.toml")) + " --log-level error --set " +
+                                 shell_quoted("model.file=" + test::reference_model_file()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = test::run_stancesweep("validate " + shell_quoted(test::source_path("examples/quick.toml")) + " --log-level loud");
+  EXPECT_EQ(r.exit_code, 2) << "checked as before the command";
 }
 
 }  // namespace
