@@ -92,6 +92,15 @@ TEST(StiffnessCli, JsonEqualsTheLibraryForBothMuscleStiffnesses) {
   }
 }
 
+TEST(StiffnessCli, InlineJsonGivesWhatTheSameJsonInAFileGives) {
+  const json from_files = stiffness_json("--pose '" + stance_pose() + "' --activations '" + activations_02() + "'");
+  const json inline_json = stiffness_json("--pose '" + test::read_text(stance_pose()) + "' --activations '{\"*\": 0.2}'");
+  EXPECT_EQ(inline_json["stiffness_Nm_per_rad"].get<double>(), from_files["stiffness_Nm_per_rad"].get<double>());  // same inputs, same double
+  const test::CommandResult bad = stiffness("--activations '{\"*\": 2}'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--activations"), std::string::npos) << "inline errors name the option\n" << bad.err;
+}
+
 TEST(StiffnessCli, TextReportShowsTheValueAndTheMuscles) {
   const test::CommandResult r = stiffness("--pose '" + stance_pose() + "' --activations '" + activations_02() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
