@@ -17,3 +17,7 @@ ss_add_test(test_results_store_concurrency SOURCES store_concurrency_test.cpp LI
 ss_add_test(test_results_layout_doc SOURCES layout_doc_test.cpp LIBS ss_results_test_fixture stancesweep_hdf5)
 
 add_subdirectory(report)
+
+# pip installs tools/python offline; the installed module reads a store a dry sweep wrote.
+add_test(NAME test_results_python_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_package_test.sh $<TARGET_FILE:stancesweep>
+                                                   ${PROJECT_SOURCE_DIR})
