@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 
 #include "results/store.h"
 #include "tests/support/test_paths.h"
@@ -42,7 +43,11 @@ TEST(StoreFormatV1, QueriesGiveTheTablesItWasWrittenWith) {
       "query '" + path + "' --table tasks --format csv --columns task_id,config_id,displacement,status,time_to_fall,stability_index,fell,"
                          "integrator_steps,commit_count");
   ASSERT_EQ(tasks.exit_code, 0) << tasks.err;
-  EXPECT_EQ(tasks.out, test::read_text(test::source_path("tests/data/format_v1_tasks.csv")));
+  // CSV output now quotes task ids (text, so spreadsheets keep all 19 digits);
+  // that build printed them bare. Every value is compared.
+  std::string unquoted = tasks.out;
+  std::erase(unquoted, '"');
+  EXPECT_EQ(unquoted, test::read_text(test::source_path("tests/data/format_v1_tasks.csv")));
   test::CommandResult levels =
       test::run_stancesweep("query '" + path + "' --table levels --format csv --columns level_id,is_base,target_knee_stiffness,status,achieved_hip_stiffness");
   ASSERT_EQ(levels.exit_code, 0) << levels.err;

@@ -122,7 +122,7 @@ TEST(SweptKeys, BadValuesAreReportedAtTheirAxis) {
   EXPECT_EQ(negative.where().file, "--set rig.contact.stiffness=[1e7, -1]");
   EXPECT_EQ(negative.where().key, "rig.contact.stiffness");
   EXPECT_NE(negative.problem().find("-1"), std::string::npos) << negative.problem();
-  EXPECT_NE(negative.problem().find("greater than 0"), std::string::npos) << negative.problem();
+  EXPECT_NE(negative.problem().find("at least"), std::string::npos) << negative.problem();  // the key's lower bound
 
   InputError choice = read_error(test::minimal_spec_text() + "\n[muscles]\ntendon = [\"compliant\", \"stiff\"]\n");
   EXPECT_EQ(choice.where().line, 8);
