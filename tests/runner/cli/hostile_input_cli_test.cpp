@@ -109,7 +109,9 @@ std::vector<BadSpec> bad_specs() {
       {"coactivation", "reserve_penalty", true},  {"coactivation", "tolerance", true},
       {"coactivation", "min_activation", false},  {"coactivation", "max_iterations", true},
   };
-  const std::vector<std::string> always_bad{"\"fast\"", "nan", "inf", "-inf", "1e308", "-1e308", "true", "[1, 2]", "{a = 1}", "1979-05-27"};
+  // A list of numbers is an axis, so the bad lists are those no axis can be.
+  const std::vector<std::string> always_bad{"\"fast\"", "nan", "inf", "-inf", "1e308", "-1e308", "true",
+                                            "[1, \"two\"]", "[[1], [2]]", "[]", "{a = 1}", "1979-05-27"};
   for (const auto& [section, key, positive] : numeric) {
     std::vector<std::string> values = always_bad;
     if (positive) values.push_back("5e-324");
