@@ -19,6 +19,7 @@ ss_add_test(test_results_layout_doc SOURCES layout_doc_test.cpp LIBS ss_results_
 add_subdirectory(report)
 ss_add_test(test_results_store_format_v1 SOURCES store_format_v1_test.cpp LIBS ss_results)
 
-# pip installs tools/python offline; the installed module reads a store a dry sweep wrote.
+# pip installs tools/python offline; the installed module reads a store a dry sweep wrote
+# and its plot_* functions draw that store with matplotlib.
 add_test(NAME test_results_python_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_package_test.sh $<TARGET_FILE:stancesweep>
                                                    ${PROJECT_SOURCE_DIR})

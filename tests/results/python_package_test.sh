@@ -1,7 +1,8 @@
 #!/bin/sh
 # `pip install ./tools/python` works offline (Debian's setuptools, h5py, pandas,
 # numpy), and the installed module reads a real store: every table as a
-# DataFrame, a trajectory cut to its samples.
+# DataFrame, a trajectory cut to its samples; its plot_* functions draw the
+# store's numbers with Debian's matplotlib, headless (python_plot_check.py).
 # Usage: python_package_test.sh STANCESWEEP SOURCE_DIR
 set -eu
 exe=$1
@@ -33,3 +34,4 @@ t = ss.trajectory(store, int(tasks.task_id.iloc[0]))
 assert len(t["time"]) > 0 and t["q"].shape == (len(t["time"]), len(t["coordinate_names"])), t["q"].shape
 print("installed package read", store)
 PY
+MPLBACKEND= MPLCONFIGDIR="$work/mplconfig" PYTHONPATH="$work/site" /usr/bin/python3 "$src/tests/results/python_plot_check.py" "$work/quick.h5" "$work"

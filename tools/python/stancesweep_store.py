@@ -149,3 +149,187 @@ def _matrix_table(group, dataset):
     frame = pd.DataFrame(group[dataset][()], columns=[_text(n) for n in group["muscle_names"][()]])
     frame.insert(0, "level_id", [_text(n) for n in group["level_id"][()]])
     return frame
+
+
+# ---- Figures --------------------------------------------------------------------------------
+# The report's figures drawn with matplotlib. matplotlib is imported inside these functions so
+# that reading a store needs only h5py, pandas and numpy. Without `ax`, each function draws into
+# a new matplotlib.figure.Figure that is not attached to pyplot: it works headless (no display,
+# no backend choice) and is not shown or kept alive by pyplot; save it with fig.savefig(...).
+
+# One hue per muscle model (as in the report: hill blue, srs vermilion); a sequential colour
+# map per model gives darker curves for a higher target knee stiffness.
+MODEL_COLOURS = {"hill": "#0072B2", "srs": "#D55E00"}
+MODEL_COLOUR_MAPS = {"hill": "Blues", "srs": "Oranges"}
+ACTIVATION_SHOWN = 0.1
+# Two legs' activations closer than this are drawn as one curve: far below what a plot resolves
+# and far above the optimiser's round-off between mirror-image muscles.
+PAIR_TOLERANCE = 1e-6
+BALANCE_COORDINATES = ("hip_flexion_r", "knee_angle_r", "ankle_angle_r")
+
+
+def plot_overall(path, ax=None):
+    """Overall stability (area under S(D), m) against the target knee stiffness, one line per
+    muscle model; each model's base level as a dashed horizontal line. Returns the Axes."""
+    ax = _axes(ax)
+    table = overall(path)
+    # The overall table names each row's configuration; configs says which is the base level.
+    table["is_base"] = table.config_id.map(configs(path).set_index("config_id").is_base).astype(bool)
+    for model, rows in table.groupby("muscle_model", sort=False):
+        targets = rows[~rows.is_base].sort_values("target_knee_stiffness")
+        ax.plot(targets.target_knee_stiffness, targets.overall_stability, marker="o", color=_model_colour(model),
+                label=model, gid=f"overall-{model}")
+        base = rows[rows.is_base].overall_stability
+        if len(base) and np.isfinite(base.iloc[0]):
+            ax.axhline(base.iloc[0], linestyle="--", color=_model_colour(model), label=f"{model} base level",
+                       gid=f"overall-{model}-base")
+    ax.set_xlabel("target knee stiffness (Nm/rad)")
+    ax.set_ylabel("overall stability (m): area under S(D)")
+    ax.set_title("Overall stability vs target knee stiffness")
+    _legend(ax, "muscle model")
+    return ax
+
+
+def plot_stability(path, muscle_model=None, ax=None):
+    """Stability index S against platform displacement D, one line per configuration (of
+    `muscle_model`, or of every model); tasks not done are gaps. Returns the Axes."""
+    ax = _per_task_plot(path, "stability_index", muscle_model, ax)
+    ax.set_ylim(0.0, 1.0)
+    ax.set_ylabel("stability index S (dimensionless)")
+    ax.set_title("Stability index vs displacement" + (f": {muscle_model}" if muscle_model else ""))
+    return ax
+
+
+def plot_time_to_fall(path, muscle_model=None, ax=None):
+    """Time to fall T (s, after the platform stopped; negative: during the perturbation) against
+    displacement D, one line per configuration; tasks that did not fall or are not done are
+    gaps. Returns the Axes."""
+    ax = _per_task_plot(path, "time_to_fall", muscle_model, ax)
+    ax.axhline(0.0, color="#444444", linewidth=0.8, linestyle=":")
+    ax.set_ylabel("time to fall T (s)")
+    ax.set_title("Time to fall vs displacement" + (f": {muscle_model}" if muscle_model else ""))
+    return ax
+
+
+def plot_trajectory(path, task_id, coordinates=BALANCE_COORDINATES, axes=None):
+    """One task over time: the COM's forward position with the BOS front and rear edges and the
+    platform displacement (top), and the joint angles of `coordinates` in degrees (bottom);
+    vertical lines at t = 0 (the platform stops) and at the fall. `axes` is a pair of Axes to
+    draw into. Returns the pair."""
+    t = trajectory(path, task_id)
+    if axes is None:
+        from matplotlib.figure import Figure
+        axes = Figure(figsize=(8, 6), layout="constrained").subplots(2, 1, sharex=True)
+    top, bottom = axes
+    time = t["time"]
+    if time.size == 0:
+        raise ValueError(f"{path}: task {task_id} has no trajectory samples (not done yet)")
+    xs = [t["bos"][i, :int(t["bos_vertices"][i]), 0] for i in range(time.size)]
+    top.plot(time, t["com"][:, 0], color="k", label="COM x", gid="com")
+    top.plot(time, [x.max() for x in xs], color="#009E73", label="BOS front", gid="bos-front")
+    top.plot(time, [x.min() for x in xs], color="#009E73", linestyle="--", label="BOS rear", gid="bos-rear")
+    top.plot(time, t["platform"], color="#999999", linestyle=":", label="platform", gid="platform")
+    top.set_ylabel("x, forward (m)")
+    names = t["coordinate_names"]
+    for name in coordinates:
+        if name not in names:
+            raise KeyError(f"{path}: no coordinate {name!r}; the coordinates are {', '.join(names)}")
+        bottom.plot(time, np.degrees(t["q"][:, names.index(name)]), label=name, gid=name)
+    bottom.set_ylabel("joint angle (deg)")
+    bottom.set_xlabel("time t (s); the platform moves during t < 0")
+    task = tasks(path).set_index("task_id").loc[int(task_id)]
+    for ax in axes:
+        ax.axvline(0.0, color="#444444", linewidth=0.8)
+        if bool(task.fell):
+            ax.axvline(task.time_to_fall, color="#CC0000", linewidth=0.8, linestyle="--", label="fall")
+        _legend(ax, None)
+    top.set_title(f"{task.config_id} at D = {task.displacement:g} m")
+    return axes
+
+
+def plot_activations(path, threshold=ACTIVATION_SHOWN, ax=None):
+    """Optimised activation against the target knee stiffness, for every muscle whose activation
+    at the highest target level done exceeds `threshold`; a left/right pair whose activations
+    are equal at every level is one curve labelled name_r/l. Levels not done are gaps.
+    Returns the Axes."""
+    ax = _axes(ax)
+    lv = levels(path)
+    targets = lv[~lv.is_base].sort_values("target_knee_stiffness")
+    done = targets.status == "done"
+    act = activations(path).set_index("level_id").loc[targets.level_id]
+    act[~done.to_numpy()] = np.nan
+    if done.any():
+        highest = act.loc[targets.level_id[done].iloc[-1]]
+        shown = [m for m in act.columns if highest[m] > threshold]
+        for muscle in shown:
+            other = _other_leg(muscle)
+            if other in shown and _same(act[muscle], act[other]):
+                if muscle.endswith("_l"):
+                    continue
+                label = muscle + "/l"
+            else:
+                label = muscle
+            # matplotlib cycles 10 colours; a new line style for each further ten keeps curves apart.
+            style = ("-", "--", ":", "-.")[len(ax.get_lines()) // 10 % 4]
+            ax.plot(targets.target_knee_stiffness, act[muscle], marker="o", linestyle=style, label=label, gid=label)
+        _legend(ax, "muscle", columns=2)
+    ax.set_ylim(0.0, 1.0)
+    ax.set_xlabel("target knee stiffness (Nm/rad)")
+    ax.set_ylabel("activation (0 to 1)")
+    ax.set_title(f"Muscles above {100 * threshold:g} % activation at the highest level done")
+    return ax
+
+
+def _axes(ax):
+    if ax is not None:
+        return ax
+    from matplotlib.figure import Figure
+    return Figure(figsize=(8, 5), layout="constrained").add_subplot()
+
+
+def _legend(ax, title, columns=1):
+    # Beside the plot, as in the report: never over the curves; constrained layout makes room.
+    ax.legend(title=title, fontsize="small", ncols=columns, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+
+
+def _model_colour(model):
+    return MODEL_COLOURS.get(model, "#444444")
+
+
+def _per_task_plot(path, column, muscle_model, ax):
+    ax = _axes(ax)
+    task_table = tasks(path)
+    value = task_table[column].where(task_table.status == "done")
+    if column == "time_to_fall":
+        value = value.where(task_table.fell)
+    task_table = task_table.assign(value=value)
+    config_table = configs(path)
+    if muscle_model is not None:
+        config_table = config_table[config_table.muscle_model == muscle_model]
+        if config_table.empty:
+            raise KeyError(f"{path}: no configuration has muscle model {muscle_model!r}")
+    import matplotlib
+    for model, rows in config_table.groupby("muscle_model", sort=False):
+        # The base level palest, then the targets ascending, darker.
+        ordered = rows.sort_values(["is_base", "target_knee_stiffness"], ascending=[False, True])
+        shades = matplotlib.colormaps[MODEL_COLOUR_MAPS.get(model, "Greys")](np.linspace(0.35, 1.0, len(ordered)))
+        for colour, config in zip(shades, ordered.itertuples()):
+            points = task_table[task_table.config_id == config.config_id].sort_values("displacement")
+            ax.plot(points.displacement, points.value, marker="o", color=colour, label=config.config_id,
+                    gid=config.config_id)
+    ax.set_xlabel("platform displacement D (m), forward positive")
+    _legend(ax, "configuration")
+    return ax
+
+
+def _other_leg(muscle):
+    if muscle.endswith("_r"):
+        return muscle[:-2] + "_l"
+    if muscle.endswith("_l"):
+        return muscle[:-2] + "_r"
+    return None
+
+
+def _same(a, b):
+    a, b = a.to_numpy(), b.to_numpy()
+    return bool(np.all((np.isnan(a) & np.isnan(b)) | (np.abs(a - b) <= PAIR_TOLERANCE)))
