@@ -9,6 +9,9 @@ not yet committed have status "pending").
     done = tasks[tasks.status == "done"]
     t = ss.trajectory("study.h5", int(done.task_id.iloc[0]))
     t["q"][:, t["coordinate_names"].index("knee_angle_r")]
+    ss.plot_stability("study.h5", "hill").figure.savefig("stability-hill.png")
+
+The plot_* functions (docs/python.md) need matplotlib; reading does not.
 """
 
 import h5py
