@@ -4,7 +4,9 @@
 extern "C" {
 void __tsan_acquire(void* address);
 void __tsan_release(void* address);
-const char* __tsan_default_suppressions() { return "race_top:tbb::detail::\n"; }
+// By function (tbb::detail::...) and by file: an access inlined from TBB's
+// headers can be symbolised as a bare operator() or finalize at a line of them.
+const char* __tsan_default_suppressions() { return "race_top:tbb::detail::\nrace_top:/oneapi/tbb/\n"; }
 }
 #endif
 
