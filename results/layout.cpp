@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <span>
 #include <stdexcept>
+
+#include "core/optimize/level_metrics.h"
+#include "core/simulate/task_metrics.h"
 
 namespace stancesweep::results::layout {
 
@@ -14,83 +18,115 @@ namespace {
 constexpr std::size_t kIdBytes = 256;
 constexpr std::size_t kModelBytes = 16;
 constexpr std::size_t kStatusBytes = 8;
-constexpr std::size_t kOptStatusBytes = 64;
+// Long enough for any optimiser status with its explanation (stores of format 1 have 64 bytes).
+constexpr std::size_t kOptStatusBytes = 512;
+constexpr std::size_t kJointBytes = 64;
 constexpr std::size_t kErrorBytes = 512;
 
 using K = ColumnKind;
 using R = ColumnRole;
 
-constexpr ColumnSpec text(std::string_view name, R role, std::size_t bytes) { return {name, K::String, role, bytes, {}}; }
-constexpr ColumnSpec real(std::string_view name, R role) { return {name, K::Float64, role}; }
-constexpr ColumnSpec integer(std::string_view name, R role) { return {name, K::Int64, role}; }
-constexpr ColumnSpec flag(std::string_view name, R role) { return {name, K::Bool, role}; }
-constexpr ColumnSpec added(ColumnSpec c) {
+constexpr ColumnSpec text(std::string_view name, R role, std::size_t bytes, std::string_view description) {
+  return {name, K::String, role, bytes, {}, false, "", description};
+}
+constexpr ColumnSpec real(std::string_view name, R role, std::string_view unit, std::string_view description) {
+  return {name, K::Float64, role, 0, {}, false, unit, description};
+}
+constexpr ColumnSpec integer(std::string_view name, R role, std::string_view description) {
+  return {name, K::Int64, role, 0, {}, false, "", description};
+}
+constexpr ColumnSpec flag(std::string_view name, R role, std::string_view description) {
+  return {name, K::Bool, role, 0, {}, false, "", description};
+}
+constexpr ColumnSpec status(std::string_view description) {
+  return {"status", K::String, R::Commit, kStatusBytes, kPending, false, "", description};
+}
+
+// A metric's column, from its descriptor (core/simulate/task_metrics.h, core/optimize/level_metrics.h).
+template <typename Metrics>
+void add_metric_columns(std::vector<ColumnSpec>& columns, std::span<const metrics::Descriptor<Metrics>> table) {
+  for (const metrics::Descriptor<Metrics>& d : table) {
+    ColumnKind kind = d.is_real() ? K::Float64 : d.is_flag() ? K::Bool : K::Int64;
+    columns.push_back({d.name, kind, R::Result, 0, {}, d.optional, d.unit, d.description});
+  }
+}
+
+constexpr std::string_view kConfigIdText = "the configuration: muscle model, level and each swept key's -NAME=VALUE (docs/specification.md, Axes)";
+constexpr std::string_view kLevelIdText = "the co-activation level (a row of levels)";
+constexpr std::string_view kModelText = "muscle model: hill or srs";
+constexpr std::string_view kJointText = "the joint whose flexion stiffness the level targets, e.g. knee; empty for the base level";
+constexpr std::string_view kTargetText = "the level's target flexion stiffness of target_joint (mean of both legs); NaN for the base level";
+constexpr std::string_view kErrorText = "why the row failed; empty when done";
+constexpr std::string_view kCommitCountText = "times this row's result was committed (timing data); 1 after a normal run";
+
+// Format 1 had no target_joint: such a store reads it as empty.
+ColumnSpec joint() {
+  ColumnSpec c = text(kTargetJoint, R::Plan, kJointBytes, kJointText);
   c.optional = true;
   return c;
 }
-constexpr ColumnSpec status() { return {"status", K::String, R::Commit, kStatusBytes, kPending}; }
 
-constexpr std::array kConfigColumns{
-    text("config_id", R::Plan, kIdBytes), text("muscle_model", R::Plan, kModelBytes), text("level_id", R::Plan, kIdBytes),
-    real("target_knee_stiffness", R::Plan), flag("is_base", R::Plan),
-};
+std::vector<ColumnSpec> config_columns() {
+  return {text("config_id", R::Plan, kIdBytes, kConfigIdText),
+          text("muscle_model", R::Plan, kModelBytes, kModelText),
+          text("level_id", R::Plan, kIdBytes, kLevelIdText),
+          joint(),
+          real(kTargetStiffness, R::Plan, "Nm/rad", kTargetText),
+          flag("is_base", R::Plan, "1 for the minimum-activation (base) level")};
+}
 
-constexpr std::array kLevelColumns{
-    text("level_id", R::Plan, kIdBytes),
-    flag("is_base", R::Plan),
-    real("target_knee_stiffness", R::Plan),
-    status(),
-    text("opt_status", R::Result, kOptStatusBytes),
-    real("achieved_hip_stiffness", R::Result),
-    real("achieved_knee_stiffness", R::Result),
-    real("achieved_ankle_stiffness", R::Result),
-    real("achieved_hip_stiffness_hill", R::Result),
-    real("achieved_knee_stiffness_hill", R::Result),
-    real("achieved_ankle_stiffness_hill", R::Result),
-    real("max_activation", R::Result),
-    integer("iterations", R::Result),
-    real("objective", R::Result),
-    real("max_constraint_violation", R::Result),
-    added(real("kkt_residual", R::Result)),
-    added(flag("converged", R::Result)),
-    added(integer("muscles_at_bounds", R::Result)),
-    real("opt_wall_time", R::Result),
-    text("error", R::Result, kErrorBytes),
-    integer("commit_count", R::Commit),
-};
+std::vector<ColumnSpec> level_columns() {
+  std::vector<ColumnSpec> c{text("level_id", R::Plan, kIdBytes, "base, or k + target, with variant or level axes' -NAME=VALUE"),
+                            flag("is_base", R::Plan, "1 for the base level (no stiffness target)"),
+                            joint(),
+                            real(kTargetStiffness, R::Plan, "Nm/rad", kTargetText),
+                            status("pending, done (converged) or failed"),
+                            text("opt_status", R::Result, kOptStatusBytes, "the optimiser's own status, e.g. Solve_Succeeded")};
+  add_metric_columns<optimize::LevelMetrics>(c, optimize::level_metric_descriptors());
+  c.push_back(real("opt_wall_time", R::Result, "s", "wall time of the optimisation (timing data)"));
+  c.push_back(text("error", R::Result, kErrorBytes, kErrorText));
+  c.push_back(integer("commit_count", R::Commit, kCommitCountText));
+  return c;
+}
 
-constexpr std::array kTaskColumns{
-    integer("task_id", R::Plan),
-    text("config_id", R::Plan, kIdBytes),
-    text("muscle_model", R::Plan, kModelBytes),
-    text("level_id", R::Plan, kIdBytes),
-    real("target_knee_stiffness", R::Plan),
-    real("displacement", R::Plan),
-    status(),
-    real("time_to_fall", R::Result),
-    real("stability_index", R::Result),
-    flag("fell", R::Result),
-    real("sim_wall_time", R::Result),
-    integer("integrator_steps", R::Result),
-    text("error", R::Result, kErrorBytes),
-    integer("commit_count", R::Commit),
-};
+std::vector<ColumnSpec> task_columns() {
+  std::vector<ColumnSpec> c{integer("task_id", R::Plan, "stable 63-bit id of (config_id, displacement); finds the row's trajectory"),
+                            text("config_id", R::Plan, kIdBytes, "a row of configs"),
+                            text("muscle_model", R::Plan, kModelBytes, kModelText),
+                            text("level_id", R::Plan, kIdBytes, kLevelIdText),
+                            joint(),
+                            real(kTargetStiffness, R::Plan, "Nm/rad", kTargetText),
+                            real("displacement", R::Plan, "m", "platform displacement D, forward positive"),
+                            status("pending, done or failed")};
+  add_metric_columns<simulate::TaskMetrics>(c, simulate::task_metric_descriptors());
+  c.push_back(real("sim_wall_time", R::Result, "s", "wall time of the simulation (timing data)"));
+  c.push_back(integer("integrator_steps", R::Result, "integrator steps taken"));
+  c.push_back(text("error", R::Result, kErrorBytes, kErrorText));
+  c.push_back(integer("commit_count", R::Commit, kCommitCountText));
+  return c;
+}
 
-constexpr std::array kOverallColumns{
-    text("config_id", R::Plan, kIdBytes),
-    text("muscle_model", R::Plan, kModelBytes),
-    text("level_id", R::Plan, kIdBytes),
-    real("target_knee_stiffness", R::Plan),
-    real("overall_stability", R::Derived),
-    real("overall_stability_forward", R::Derived),
-    real("overall_stability_backward", R::Derived),
-    real("overall_stability_normalized", R::Derived),
-};
+std::vector<ColumnSpec> overall_columns() {
+  return {text("config_id", R::Plan, kIdBytes, kConfigIdText),
+          text("muscle_model", R::Plan, kModelBytes, kModelText),
+          text("level_id", R::Plan, kIdBytes, kLevelIdText),
+          joint(),
+          real(kTargetStiffness, R::Plan, "Nm/rad", kTargetText),
+          real("overall_stability", R::Derived, "m", "area under S(D) over the displacement grid (method.md 6)"),
+          real("overall_stability_forward", R::Derived, "m", "the part over D >= 0"),
+          real("overall_stability_backward", R::Derived, "m", "the part over D <= 0"),
+          real("overall_stability_normalized", R::Derived, "", "area over the grid's width (mean S)")};
+}
 
-const TableSpec kConfigs{"configs", kConfigColumns, "config_id"};
-const TableSpec kLevels{"levels", kLevelColumns, "level_id"};
-const TableSpec kTasks{"tasks", kTaskColumns, "task_id"};
-const TableSpec kOverall{"overall", kOverallColumns, "config_id"};
+const std::vector<ColumnSpec> kConfigColumns = config_columns();
+const std::vector<ColumnSpec> kLevelColumns = level_columns();
+const std::vector<ColumnSpec> kTaskColumns = task_columns();
+const std::vector<ColumnSpec> kOverallColumns = overall_columns();
+
+const TableSpec kConfigs{"configs", "one row per configuration (muscle model x level x variant)", kConfigColumns, "config_id"};
+const TableSpec kLevels{"levels", "one row per co-activation level (one static optimisation)", kLevelColumns, "level_id"};
+const TableSpec kTasks{"tasks", "one row per simulation (configuration x displacement)", kTaskColumns, "task_id"};
+const TableSpec kOverall{"overall", "overall stability per configuration, derived from tasks", kOverallColumns, "config_id"};
 const std::array<const TableSpec*, 4> kRowTables{&kConfigs, &kLevels, &kTasks, &kOverall};
 
 }  // namespace
@@ -148,18 +184,71 @@ std::vector<TrajectoryField> trajectory_fields(const simulate::TrajectoryLayout&
   using T = simulate::Trajectory;
   std::size_t coordinates = layout.coordinate_names.size();
   std::vector<TrajectoryField> fields{
-      {"time", &T::time_s, {}},
-      {"q", &T::q, {coordinates}},
-      {"u", &T::u, {coordinates}},
-      {"com", &T::com_m, {3}},
-      {"com_velocity", &T::com_velocity_m_per_s, {3}},
-      {"platform", &T::platform_m, {}},
-      {"bos", &T::bos_m, {static_cast<std::size_t>(layout.max_bos_vertices), 2}},
-      {"contact_force", &T::contact_force_N, {3}},
-      {"cop", &T::cop_m, {3}},
+      {"time", &T::time_s, {}, "s", "simulation time (the perturbation ends at t = 0)"},
+      {"q", &T::q, {coordinates}, "rad or m", "generalized coordinates (rad for rotations, m for translations), columns as coordinate_names"},
+      {"u", &T::u, {coordinates}, "rad/s or m/s", "generalized speeds, columns as coordinate_names"},
+      {"com", &T::com_m, {3}, "m", "whole-body centre of mass, ground frame (x forward, y up, z right)"},
+      {"com_velocity", &T::com_velocity_m_per_s, {3}, "m/s", "velocity of the centre of mass, ground frame"},
+      {"platform", &T::platform_m, {}, "m", "platform displacement along x"},
+      {"bos", &T::bos_m, {static_cast<std::size_t>(layout.max_bos_vertices), 2}, "m",
+       "base-of-support polygon, (x, z) per vertex on the platform plane, NaN beyond bos_vertices"},
+      {"contact_force", &T::contact_force_N, {3}, "N", "total force of the platform on the feet, ground frame"},
+      {"cop", &T::cop_m, {3}, "m", "centre of pressure, ground frame"},
   };
-  if (layout.muscle_forces) fields.push_back({"muscle_force", &T::muscle_force_N, {layout.muscle_names.size()}});
+  if (layout.muscle_forces)
+    fields.push_back({"muscle_force", &T::muscle_force_N, {layout.muscle_names.size()}, "N", "tendon force of each muscle, columns as muscle_names"});
   return fields;
+}
+
+Table describe(const TableSpec& table) {
+  Table out{std::string(table.name) + " columns"};
+  std::size_t n = table.columns.size();
+  for (const char* name : {"column", "type", "units", "description"}) out.add_column(name, ColumnKind::String, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ColumnSpec& c = table.columns[i];
+    out.strings("column")[i] = std::string(c.name);
+    out.strings("type")[i] = c.kind == ColumnKind::String ? fmt::format("string[{}]", c.string_bytes) : c.kind == ColumnKind::Float64 ? "float64"
+                             : c.kind == ColumnKind::Int64                                         ? "int64"
+                                                                                                   : "bool";
+    out.strings("units")[i] = std::string(c.unit);
+    out.strings("description")[i] = std::string(c.description);
+  }
+  return out;
+}
+
+const TableSpec* find_row_table(std::string_view name) {
+  for (const TableSpec* t : row_tables())
+    if (t->name == name) return t;
+  return nullptr;
+}
+
+std::vector<Annotation> annotations(bool keep_trajectories, const simulate::TrajectoryLayout& trajectories) {
+  std::vector<Annotation> a{
+      {"study", "", "what the study is: its specification and model (attributes and texts)"},
+      {fmt::format("{}/{}", kStudyGroup, kSpecText), "", "the specification file's text, unchanged"},
+      {fmt::format("{}/{}", kStudyGroup, kEffectiveToml), "", "the specification after --set overrides, canonical, every default filled in"},
+      {fmt::format("{}/{}", kStudyGroup, kOverrides), "", "the --set overrides, in order"},
+      {fmt::format("{}/{}", kStudyGroup, kUpdated), "", "time of the last commit, ISO 8601 UTC; empty until the first"},
+  };
+  for (const TableSpec* table : row_tables()) {
+    a.push_back({std::string(table->name), "", table->description});
+    for (const ColumnSpec& c : table->columns) a.push_back({fmt::format("{}/{}", table->name, c.name), c.unit, c.description});
+  }
+  const std::string act = kActivationsGroup;
+  a.push_back({act, "", "one row per level (as levels), one column per muscle (as muscle_names)"});
+  a.push_back({act + "/" + kLevelId, "", "the level of each row, as levels/level_id"});
+  a.push_back({act + "/" + kMuscleNames, "", "the model's muscles, in model order: the columns"});
+  a.push_back({act + "/" + kActivation, "", "optimised activation of each muscle (0 to 1)"});
+  a.push_back({act + "/" + kTendonForce, "N", "tendon force of each muscle at the posture"});
+  if (!keep_trajectories) return a;
+  const std::string traj = kTrajectoriesGroup;
+  a.push_back({traj, "", "one slab per task (same rows as tasks), NaN beyond each task's sample_count"});
+  a.push_back({traj + "/" + kCoordinateNames, "", "the model's coordinates: the columns of q and u"});
+  if (trajectories.muscle_forces) a.push_back({traj + "/" + kMuscleNames, "", "the columns of muscle_force"});
+  a.push_back({traj + "/" + kSampleCount, "", "samples in use for each task"});
+  a.push_back({traj + "/" + kBosVertices, "", "vertices of the BOS polygon in use at each sample"});
+  for (const TrajectoryField& f : trajectory_fields(trajectories)) a.push_back({traj + "/" + std::string(f.name), f.unit, f.description});
+  return a;
 }
 
 }  // namespace stancesweep::results::layout

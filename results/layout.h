@@ -16,7 +16,13 @@ namespace stancesweep::results::layout {
 inline constexpr const char* kFormatAttribute = "stancesweep_format";
 inline constexpr const char* kFormatName = "stancesweep-results";
 inline constexpr const char* kFormatVersionAttribute = "format_version";
-inline constexpr long long kFormatVersion = 1;
+// The version this build writes, and the oldest it still opens. Format 2 added
+// units and description attributes, the target_joint and
+// target_stiffness_Nm_per_rad columns (for target_knee_stiffness) and wider
+// opt_status; a format-1 store reads as described at kTargetStiffnessV1 and
+// at ColumnSpec::optional.
+inline constexpr long long kFormatVersion = 2;
+inline constexpr long long kOldestFormatVersion = 1;
 inline constexpr const char* kToolVersionAttribute = "tool_version";
 inline constexpr const char* kCreatedAttribute = "created_utc";
 
@@ -37,6 +43,13 @@ inline constexpr const char* kPending = "pending";
 inline constexpr const char* kDone = "done";
 inline constexpr const char* kFailed = "failed";
 
+// The levels' target: which joint, and its stiffness (Nm/rad). Stores of
+// format 1 name the stiffness column target_knee_stiffness whatever the joint
+// and have no target_joint column; they read as if they had both.
+inline constexpr const char* kTargetJoint = "target_joint";
+inline constexpr const char* kTargetStiffness = "target_stiffness_Nm_per_rad";
+inline constexpr const char* kTargetStiffnessV1 = "target_knee_stiffness";
+
 // When a column is written: Plan at creation; Result in phase 1 of a commit;
 // Commit (status, commit_count) in phase 2; Derived (overall) after phase 2's
 // statuses, recomputed from the tasks table.
@@ -51,10 +64,13 @@ struct ColumnSpec {
   // Added to the format after stores of it were written: a store without the
   // column opens with its pending fill (NaN, 0, false) and commits skip it.
   bool optional = false;
+  std::string_view unit = {};         // the `units` attribute: SI, "" when dimensionless
+  std::string_view description = {};  // the `description` attribute
 };
 
 struct TableSpec {
   std::string_view name;  // also the HDF5 group's name
+  std::string_view description;
   std::span<const ColumnSpec> columns;
   std::string_view row_key;  // the column whose value names a row
 };
@@ -93,9 +109,29 @@ struct TrajectoryField {
   std::string_view name;
   std::vector<double> simulate::Trajectory::*values;
   std::vector<std::size_t> per_sample;  // shape of one sample, e.g. {coordinates} or {vertices, 2}
+  std::string_view unit = {};
+  std::string_view description = {};
 };
 
 // The floating-point trajectory datasets of a study (muscle_force only when recorded).
 std::vector<TrajectoryField> trajectory_fields(const simulate::TrajectoryLayout& layout);
+
+// One row per column of `table`: column, type (as schemas/results-layout.md
+// writes it: float64, int64, bool, string[N]), units, description.
+Table describe(const TableSpec& table);
+// The row table named `name`; nullptr if there is none.
+const TableSpec* find_row_table(std::string_view name);
+
+// The `units` and `description` attributes of one group or dataset.
+struct Annotation {
+  std::string path;        // relative to the root, e.g. "tasks/time_to_fall"
+  std::string_view unit;   // "" when dimensionless (and for groups and text)
+  std::string_view description;
+};
+inline constexpr const char* kUnitsAttribute = "units";
+inline constexpr const char* kDescriptionAttribute = "description";
+
+// Every group and dataset a store with these trajectories (or none) holds.
+std::vector<Annotation> annotations(bool keep_trajectories, const simulate::TrajectoryLayout& trajectories);
 
 }  // namespace stancesweep::results::layout

@@ -26,23 +26,15 @@ bool same_values(const std::vector<T>& a, const std::vector<T>& b) {
     return a == b;
 }
 
-bool same_stiffness(const JointStiffness& a, const JointStiffness& b) {
-  return same_bits(a.hip_Nm_per_rad, b.hip_Nm_per_rad) && same_bits(a.knee_Nm_per_rad, b.knee_Nm_per_rad) &&
-         same_bits(a.ankle_Nm_per_rad, b.ankle_Nm_per_rad);
-}
-
 // Everything but the wall time, bit for bit.
 bool same_result(const LevelResult& a, const LevelResult& b) {
-  return a.ok == b.ok && a.opt_status == b.opt_status && a.error == b.error && a.iterations == b.iterations && same_bits(a.objective, b.objective) &&
-         same_bits(a.max_constraint_violation, b.max_constraint_violation) && same_bits(a.kkt_residual, b.kkt_residual) &&
-         a.converged == b.converged && a.muscles_at_bounds == b.muscles_at_bounds && same_bits(a.max_activation, b.max_activation) &&
-         same_stiffness(a.achieved_srs, b.achieved_srs) && same_stiffness(a.achieved_hill, b.achieved_hill) &&
-         same_values(a.activations, b.activations) && same_values(a.tendon_forces_N, b.tendon_forces_N);
+  return a.ok == b.ok && a.opt_status == b.opt_status && a.error == b.error &&
+         metrics::same_bits<optimize::LevelMetrics>(optimize::level_metric_descriptors(), a, b) && same_values(a.activations, b.activations) && same_values(a.tendon_forces_N, b.tendon_forces_N);
 }
 
 bool same_result(const TaskResult& a, const TaskResult& b) {
-  return a.ok == b.ok && a.error == b.error && same_bits(a.time_to_fall_s, b.time_to_fall_s) && same_bits(a.stability_index, b.stability_index) &&
-         a.fell == b.fell && a.integrator_steps == b.integrator_steps;
+  return a.ok == b.ok && a.error == b.error && metrics::same_bits<simulate::TaskMetrics>(simulate::task_metric_descriptors(), a, b) &&
+         a.integrator_steps == b.integrator_steps;
 }
 
 bool same_trajectory(const simulate::Trajectory& a, const simulate::Trajectory& b) {
@@ -108,7 +100,7 @@ void require_part_of(const Shard& shard, const StudyDefinition& own, const Study
   for (const LevelDefinition& l : own.levels) {
     auto it = levels.find(l.level_id);
     if (it == levels.end() || it->second->is_base != l.is_base ||
-        !same_bits(it->second->target_knee_stiffness_Nm_per_rad, l.target_knee_stiffness_Nm_per_rad))
+        !same_bits(it->second->target_stiffness_Nm_per_rad, l.target_stiffness_Nm_per_rad))
       foreign("level", l.level_id);
   }
   std::unordered_map<std::string, const ConfigDefinition*> configs;

@@ -76,7 +76,8 @@ StudyDefinition StoreContents::definition() const {
   StudyDefinition study;
   study.provenance = provenance;
   for (std::size_t r = 0; r < levels.rows(); ++r)
-    study.levels.push_back({levels.strings("level_id")[r], levels.ints("is_base")[r] != 0, levels.doubles("target_knee_stiffness")[r]});
+    study.levels.push_back({levels.strings("level_id")[r], levels.ints("is_base")[r] != 0, levels.doubles(layout::kTargetStiffness)[r],
+                            levels.strings(layout::kTargetJoint)[r]});
   for (std::size_t r = 0; r < configs.rows(); ++r)
     study.configs.push_back({configs.strings("config_id")[r], configs.strings("muscle_model")[r], configs.strings("level_id")[r]});
   for (std::size_t r = 0; r < tasks.rows(); ++r)
@@ -109,7 +110,8 @@ void fill_levels(Table& levels, const StudyDefinition& study, const std::string&
     require_fits(level.level_id, layout::levels(), "level_id", path);
     levels.strings("level_id")[r] = level.level_id;
     levels.ints("is_base")[r] = level.is_base;
-    levels.doubles("target_knee_stiffness")[r] = level.target_knee_stiffness_Nm_per_rad;
+    levels.doubles(layout::kTargetStiffness)[r] = level.target_stiffness_Nm_per_rad;
+    levels.strings(layout::kTargetJoint)[r] = level.target_joint;
   }
 }
 
@@ -123,7 +125,8 @@ void fill_configs(StoreContents& c, const StudyDefinition& study, const std::str
       t->strings("config_id")[r] = config.config_id;
       t->strings("muscle_model")[r] = config.muscle_model;
       t->strings("level_id")[r] = config.level_id;
-      t->doubles("target_knee_stiffness")[r] = c.levels.doubles("target_knee_stiffness")[level];
+      t->doubles(layout::kTargetStiffness)[r] = c.levels.doubles(layout::kTargetStiffness)[level];
+      t->strings(layout::kTargetJoint)[r] = c.levels.strings(layout::kTargetJoint)[level];
     }
     c.configs.ints("is_base")[r] = c.levels.ints("is_base")[level];
   }
@@ -137,9 +140,9 @@ void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::strin
     std::size_t config = row_of(c.config_rows, task.config_id, path, "configuration");
     c.tasks.ints("task_id")[r] = task.task_id;
     c.tasks.doubles("displacement")[r] = task.displacement_m;
-    for (std::string_view column : {"config_id", "muscle_model", "level_id"})
+    for (std::string_view column : {"config_id", "muscle_model", "level_id", layout::kTargetJoint})
       c.tasks.strings(column)[r] = c.configs.strings(column)[config];
-    c.tasks.doubles("target_knee_stiffness")[r] = c.configs.doubles("target_knee_stiffness")[config];
+    c.tasks.doubles(layout::kTargetStiffness)[r] = c.configs.doubles(layout::kTargetStiffness)[config];
   }
 }
 
@@ -170,29 +173,36 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
   return c;
 }
 
+namespace {
+
+// Metric columns, one per descriptor: numbers in Float64 columns, integers and flags in Int64 (0/1) ones.
+template <typename Metrics>
+void put_metrics(Table& t, std::size_t row, std::span<const metrics::Descriptor<Metrics>> table, const Metrics& m) {
+  for (const metrics::Descriptor<Metrics>& d : table) {
+    if (d.is_real()) t.doubles(d.name)[row] = d.number(m);
+    else t.ints(d.name)[row] = d.integer(m);
+  }
+}
+
+template <typename Metrics>
+void get_metrics(const Table& t, std::size_t row, std::span<const metrics::Descriptor<Metrics>> table, Metrics& m) {
+  for (const metrics::Descriptor<Metrics>& d : table) {
+    if (d.is_real()) d.set_number(m, t.doubles(d.name)[row]);
+    else d.set_integer(m, t.ints(d.name)[row]);
+  }
+}
+
+}  // namespace
+
 void put_level_result(Table& t, std::size_t row, const LevelResult& r) {
   t.strings("opt_status")[row] = r.opt_status;
-  t.doubles("achieved_hip_stiffness")[row] = r.achieved_srs.hip_Nm_per_rad;
-  t.doubles("achieved_knee_stiffness")[row] = r.achieved_srs.knee_Nm_per_rad;
-  t.doubles("achieved_ankle_stiffness")[row] = r.achieved_srs.ankle_Nm_per_rad;
-  t.doubles("achieved_hip_stiffness_hill")[row] = r.achieved_hill.hip_Nm_per_rad;
-  t.doubles("achieved_knee_stiffness_hill")[row] = r.achieved_hill.knee_Nm_per_rad;
-  t.doubles("achieved_ankle_stiffness_hill")[row] = r.achieved_hill.ankle_Nm_per_rad;
-  t.doubles("max_activation")[row] = r.max_activation;
-  t.ints("iterations")[row] = r.iterations;
-  t.doubles("objective")[row] = r.objective;
-  t.doubles("max_constraint_violation")[row] = r.max_constraint_violation;
-  t.doubles("kkt_residual")[row] = r.kkt_residual;
-  t.ints("converged")[row] = r.converged;
-  t.ints("muscles_at_bounds")[row] = r.muscles_at_bounds;
+  put_metrics<optimize::LevelMetrics>(t, row, optimize::level_metric_descriptors(), r);
   t.doubles("opt_wall_time")[row] = r.wall_time_s;
   t.strings("error")[row] = r.error;
 }
 
 void put_task_result(Table& t, std::size_t row, const TaskResult& r) {
-  t.doubles("time_to_fall")[row] = r.time_to_fall_s;
-  t.doubles("stability_index")[row] = r.stability_index;
-  t.ints("fell")[row] = r.fell;
+  put_metrics<simulate::TaskMetrics>(t, row, simulate::task_metric_descriptors(), r);
   t.doubles("sim_wall_time")[row] = r.wall_time_s;
   t.ints("integrator_steps")[row] = r.integrator_steps;
   t.strings("error")[row] = r.error;
@@ -214,24 +224,15 @@ std::vector<double> matrix_row(const std::vector<double>& matrix, std::size_t ro
 LevelRecord level_record(const StoreContents& c, std::size_t row) {
   const Table& t = c.levels;
   LevelRecord record;
-  record.definition = {t.strings("level_id")[row], t.ints("is_base")[row] != 0, t.doubles("target_knee_stiffness")[row]};
+  record.definition = {t.strings("level_id")[row], t.ints("is_base")[row] != 0, t.doubles(layout::kTargetStiffness)[row],
+                       t.strings(layout::kTargetJoint)[row]};
   record.state = commit_state(t, row);
   LevelResult& r = record.result;
   r.level_id = record.definition.level_id;
   r.ok = record.state.status == RowStatus::Done;
   r.opt_status = t.strings("opt_status")[row];
   r.error = t.strings("error")[row];
-  r.iterations = t.ints("iterations")[row];
-  r.objective = t.doubles("objective")[row];
-  r.max_constraint_violation = t.doubles("max_constraint_violation")[row];
-  r.kkt_residual = t.doubles("kkt_residual")[row];
-  r.converged = t.ints("converged")[row] != 0;
-  r.muscles_at_bounds = t.ints("muscles_at_bounds")[row];
-  r.max_activation = t.doubles("max_activation")[row];
-  r.achieved_srs = {t.doubles("achieved_hip_stiffness")[row], t.doubles("achieved_knee_stiffness")[row],
-                    t.doubles("achieved_ankle_stiffness")[row]};
-  r.achieved_hill = {t.doubles("achieved_hip_stiffness_hill")[row], t.doubles("achieved_knee_stiffness_hill")[row],
-                     t.doubles("achieved_ankle_stiffness_hill")[row]};
+  get_metrics<optimize::LevelMetrics>(t, row, optimize::level_metric_descriptors(), r);
   r.activations = matrix_row(c.activations, row, c.muscle_names.size());
   r.tendon_forces_N = matrix_row(c.tendon_forces, row, c.muscle_names.size());
   r.wall_time_s = t.doubles("opt_wall_time")[row];
@@ -247,9 +248,7 @@ TaskRecord task_record(const StoreContents& c, std::size_t row) {
   r.task_id = record.definition.task_id;
   r.ok = record.state.status == RowStatus::Done;
   r.error = t.strings("error")[row];
-  r.time_to_fall_s = t.doubles("time_to_fall")[row];
-  r.stability_index = t.doubles("stability_index")[row];
-  r.fell = t.ints("fell")[row] != 0;
+  get_metrics<simulate::TaskMetrics>(t, row, simulate::task_metric_descriptors(), r);
   r.wall_time_s = t.doubles("sim_wall_time")[row];
   r.integrator_steps = t.ints("integrator_steps")[row];
   return record;

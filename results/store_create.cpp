@@ -125,6 +125,16 @@ std::uint64_t trajectory_bytes(const StoreContents& c) {
   return 8 * per_sample_values * static_cast<std::uint64_t>(c.trajectory_layout.max_samples) * c.tasks.rows();
 }
 
+// Units and a description on every group and dataset, so the file explains itself (h5dump -A, h5py .attrs, MATLAB h5readatt).
+void annotate(StoreFile& file, const StoreContents& c) {
+  for (const layout::Annotation& a : layout::annotations(c.keep_trajectories, c.trajectory_layout)) {
+    // Every group is at the root; everything deeper is a dataset.
+    h5::Handle object = a.path.find('/') == std::string::npos ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
+    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
+    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
+  }
+}
+
 }  // namespace
 
 h5::Dims trajectory_shape(std::size_t tasks, int max_samples, const std::vector<std::size_t>& per_sample) {
@@ -151,6 +161,7 @@ void write_structure(StoreFile& file, const StoreContents& c, const std::string&
   write_table(file, layout::overall(), c.overall);
   write_activations(file, c);
   if (c.keep_trajectories) write_trajectory_structure(file, c);
+  annotate(file, c);
 }
 
 }  // namespace stancesweep::results

@@ -38,7 +38,7 @@ std::vector<RowPair> committed_levels(const StoreContents& before, const StoreCo
     auto it = after.level_rows.find(id);
     if (it == after.level_rows.end()) refuse(path, fmt::format("committed level {} is missing from the extended study", id));
     if (before.levels.ints("is_base")[row] != after.levels.ints("is_base")[it->second] ||
-        !same_bits(before.levels.doubles("target_knee_stiffness")[row], after.levels.doubles("target_knee_stiffness")[it->second]))
+        !same_bits(before.levels.doubles(layout::kTargetStiffness)[row], after.levels.doubles(layout::kTargetStiffness)[it->second]))
       refuse(path, fmt::format("level {} has a different target in the extended study", id));
     pairs.push_back({row, it->second});
   }

@@ -14,7 +14,7 @@ namespace {
   throw InputError({path, 0, object}, problem);
 }
 
-void require_store_format(StoreFile& file) {
+long long require_store_format(StoreFile& file) {
   std::optional<std::string> format = h5::read_text_attribute(file.root(), layout::kFormatAttribute);
   if (!format)
     throw InputError({file.path(), 0, {}}, fmt::format("is an HDF5 file but not a StanceSweep results store (the root group has no "
@@ -24,10 +24,12 @@ void require_store_format(StoreFile& file) {
            fmt::format("is '{}', expected '{}': not a StanceSweep results store", *format, layout::kFormatName));
   std::optional<long long> version = h5::read_int_attribute(file.root(), layout::kFormatVersionAttribute);
   if (!version) reject(file.path(), fmt::format("/@{}", layout::kFormatVersionAttribute), "missing");
-  if (*version != layout::kFormatVersion)
+  if (*version < layout::kOldestFormatVersion || *version > layout::kFormatVersion)
     reject(file.path(), fmt::format("/@{}", layout::kFormatVersionAttribute),
-           fmt::format("format version {} is not supported: this stancesweep reads version {}{}", *version, layout::kFormatVersion,
+           fmt::format("format version {} is not supported: this stancesweep reads versions {} to {}{}", *version,
+                       layout::kOldestFormatVersion, layout::kFormatVersion,
                        *version > layout::kFormatVersion ? " (the store was written by a newer stancesweep)" : ""));
+  return *version;
 }
 
 std::string required_text_attribute(StoreFile& file, hid_t object, const std::string& object_path, const char* name) {
@@ -108,7 +110,9 @@ std::size_t row_count(StoreFile& file, const layout::TableSpec& spec) {
 Table read_table(StoreFile& file, const layout::TableSpec& spec, std::size_t rows) {
   Table table = layout::make_table(spec, rows);
   for (const std::string& name : table.column_names()) {
-    const std::string path = fmt::format("{}/{}", spec.name, name);
+    std::string path = fmt::format("{}/{}", spec.name, name);
+    if (name == layout::kTargetStiffness && !h5::has_object(file.root(), path))
+      path = fmt::format("{}/{}", spec.name, layout::kTargetStiffnessV1);  // a format-1 store
     if (layout::column_spec(spec, name).optional && !h5::has_object(file.root(), path)) continue;  // keeps its fill
     read_column(file, path, table.column(name));
   }
@@ -151,7 +155,6 @@ std::string read_text(StoreFile& file, const std::string& name) {
 }
 
 void read_study(StoreFile& file, StoreContents& c) {
-  c.metadata.format_version = layout::kFormatVersion;
   c.metadata.tool_version = required_text_attribute(file, file.root(), "/", layout::kToolVersionAttribute);
   c.metadata.created_utc = required_text_attribute(file, file.root(), "/", layout::kCreatedAttribute);
   std::string study_path = layout::kStudyGroup;
@@ -211,8 +214,8 @@ void read_trajectory_layout(StoreFile& file, StoreContents& c) {
 
 StoreContents load_contents(StoreFile& file) {
   try {
-    require_store_format(file);
     StoreContents c;
+    c.metadata.format_version = require_store_format(file);
     read_study(file, c);
     read_tables(file, c);
     read_activations(file, c);

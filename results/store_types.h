@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/optimize/level_metrics.h"
+#include "core/simulate/task_metrics.h"
 #include "core/simulate/trajectory.h"
 #include "results/overall.h"
 
@@ -19,7 +21,8 @@ inline constexpr double kNotANumber = std::numeric_limits<double>::quiet_NaN();
 struct LevelDefinition {
   std::string level_id;  // "base", "k150", ...
   bool is_base = false;
-  double target_knee_stiffness_Nm_per_rad = kNotANumber;  // NaN for the base level
+  double target_stiffness_Nm_per_rad = kNotANumber;  // NaN for the base level
+  std::string target_joint;  // "knee", "hip" or "ankle"; empty for the base level
 };
 
 struct ConfigDefinition {
@@ -57,40 +60,24 @@ struct StudyDefinition {
 
 // ---- What the stages produce (committed in batches) ----
 
-struct JointStiffness {
-  double hip_Nm_per_rad = kNotANumber;
-  double knee_Nm_per_rad = kNotANumber;
-  double ankle_Nm_per_rad = kNotANumber;
-};
-
-// One static optimisation. ok = false stores the level as failed.
-struct LevelResult {
+// One static optimisation: its metrics (one store column each, from
+// optimize::level_metric_descriptors) and the rest. ok = false stores the level as failed.
+struct LevelResult : optimize::LevelMetrics {
   std::string level_id;
   bool ok = false;
   std::string opt_status;  // the optimiser's status, e.g. "Solve_Succeeded"
   std::string error;       // kept to 512 bytes
-  std::int64_t iterations = 0;
-  double objective = kNotANumber;
-  double max_constraint_violation = kNotANumber;
-  double kkt_residual = kNotANumber;  // one-sided KKT residual (docs/optimisation.md)
-  bool converged = false;             // a verified local optimum
-  std::int64_t muscles_at_bounds = 0;
-  double max_activation = kNotANumber;
-  JointStiffness achieved_srs;   // SRS estimate (method.md section 4)
-  JointStiffness achieved_hill;  // Hill muscle stiffness
   std::vector<double> activations;      // one per muscle, StudyDefinition::muscle_names order
   std::vector<double> tendon_forces_N;  // one per muscle (or empty: NaN)
   double wall_time_s = kNotANumber;
 };
 
-// One perturbation simulation. ok = false stores the task as failed.
-struct TaskResult {
+// One perturbation simulation: its metrics (one store column each, from
+// simulate::task_metric_descriptors) and the rest. ok = false stores the task as failed.
+struct TaskResult : simulate::TaskMetrics {
   std::int64_t task_id = 0;
   bool ok = false;
   std::string error;  // kept to 512 bytes
-  double time_to_fall_s = kNotANumber;
-  double stability_index = kNotANumber;
-  bool fell = false;
   double wall_time_s = kNotANumber;
   std::int64_t integrator_steps = 0;
   simulate::Trajectory trajectory;  // samples == 0 when none (or none kept)

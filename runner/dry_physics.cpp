@@ -16,6 +16,7 @@
 
 #include "core/common/input_error.h"
 #include "core/model/osim_reader.h"
+#include "core/simulate/stability.h"
 #include "runner/physics.h"
 #include "runner/spec/model_consistency.h"
 #include "runner/spec/spec_reader.h"
@@ -117,12 +118,6 @@ bool contains(const std::vector<double>& values_m, double value_m) {
   return false;
 }
 
-// method.md 6: S = 0 for T <= 0, 1 - exp(-T^2) while falling, 1 when standing.
-double stability_index(double time_to_fall_s, bool fell) {
-  if (!fell) return 1.0;
-  return time_to_fall_s <= 0 ? 0.0 : 1.0 - std::exp(-time_to_fall_s * time_to_fall_s);
-}
-
 // What a simulation's timing depends on, from the specification.
 struct DryTiming {
   double perturbation_s = 0.0;  // the platform moves during [-perturbation_s, 0]
@@ -212,7 +207,7 @@ class DryPhysics final : public Physics {
     std::uint64_t seed = plan::fnv1a_64(level.level_id);
     out.ok = true;
     out.status = "Solve_Succeeded";
-    out.iterations = 10 + static_cast<int>(90 * fraction(seed, 1));
+    out.iterations = 10 + static_cast<std::int64_t>(90 * fraction(seed, 1));
     out.objective = fraction(seed, 2);
     out.max_constraint_violation = 1e-10 * fraction(seed, 3);
     double knee_Nm_per_rad = level.is_base ? 100 * fraction(seed, 4) : level.target_Nm_per_rad;
@@ -225,7 +220,7 @@ class DryPhysics final : public Physics {
     for (std::size_t m = 0; m < layout_.muscle_names.size(); ++m) {
       out.activations.push_back(0.01 + 0.99 * fraction(seed, 100 + m));
       out.muscle_forces_N.push_back(1000 * out.activations.back());
-      out.max_activation = std::max(out.max_activation, out.activations.back());
+      out.max_activation = m == 0 ? out.activations.back() : std::max(out.max_activation, out.activations.back());
     }
     return out;
   }
@@ -249,7 +244,8 @@ class DryPhysics final : public Physics {
     double time_to_fall_s = (1.5 * timing.t_end_s) * fraction(seed, 1) - 0.1 * timing.t_end_s;
     out.fell = time_to_fall_s < timing.t_end_s;
     out.time_to_fall_s = out.fell ? time_to_fall_s : timing.t_end_s;
-    out.stability_index = stability_index(out.time_to_fall_s, out.fell);
+    out.stability_index = simulate::stability_index(out.time_to_fall_s);
+    // No body, so no COM to measure: com_excursion_max_m stays NaN (docs/running.md).
     out.integrator_steps = 100 + static_cast<long>(10000 * fraction(seed, 2));
     if (keep_trajectories_) out.trajectory = trajectory(timing, seed, displacement_m, out.time_to_fall_s);
     return out;

@@ -9,38 +9,27 @@
 #include <string>
 #include <vector>
 
+#include "core/optimize/level_metrics.h"
+#include "core/simulate/task_metrics.h"
 #include "core/simulate/trajectory.h"
 #include "runner/plan/plan.h"
 
 namespace stancesweep::runner {
 
-// Result of one static optimisation (one co-activation level).
-struct LevelOutcome {
+// Result of one static optimisation (one co-activation level): its metrics and how it went.
+struct LevelOutcome : optimize::LevelMetrics {
   bool ok = false;                    // converged (possibly to the nearest feasible stiffness)
   std::string status;                 // Ipopt's status, e.g. "Solve_Succeeded"
   std::string error;                  // empty unless !ok
-  int iterations = 0;
-  double objective = 0.0;
-  double max_constraint_violation = 0.0;
-  double kkt_residual = std::numeric_limits<double>::quiet_NaN();  // one-sided KKT residual of the solution (docs/optimisation.md)
-  bool converged = false;      // a verified local optimum
-  int muscles_at_bounds = 0;   // free muscles at an activation bound
-  double max_activation = 0.0;
-  // Achieved flexion stiffness (Nm/rad, mean of both legs) with SRS and Hill muscle stiffness.
-  double hip_stiffness_srs = 0.0, knee_stiffness_srs = 0.0, ankle_stiffness_srs = 0.0;
-  double hip_stiffness_hill = 0.0, knee_stiffness_hill = 0.0, ankle_stiffness_hill = 0.0;
   std::vector<double> activations;    // one per muscle, layout order
   std::vector<double> muscle_forces_N;  // tendon force at the posture, one per muscle
   double wall_time_s = 0.0;
 };
 
-// Result of one perturbation simulation.
-struct TaskOutcome {
+// Result of one perturbation simulation: its metrics and how it went.
+struct TaskOutcome : simulate::TaskMetrics {
   bool ok = false;            // false: the task failed (error says why); the sweep goes on
   std::string error;
-  double time_to_fall_s = 0.0;  // from t = 0; <= 0 if it left the BOS during the perturbation
-  bool fell = false;            // false: still standing at t_end
-  double stability_index = 0.0;
   double wall_time_s = 0.0;
   long integrator_steps = 0;
   simulate::Trajectory trajectory;  // empty when the specification keeps none

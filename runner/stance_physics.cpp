@@ -356,9 +356,7 @@ TaskOutcome StancePhysics::simulate(const plan::Config& config, const LevelOutco
     simulate::PerturbationOutcome p = simulate::simulate_perturbation(m, initial, integration_, cancel);
     out.ok = p.ok;
     out.error = std::move(p.error);
-    out.fell = p.fell;
-    out.time_to_fall_s = p.time_to_fall_s;
-    out.stability_index = p.stability_index;
+    static_cast<simulate::TaskMetrics&>(out) = p;
     out.integrator_steps = p.steps;
     if (out.ok && !(std::isfinite(out.time_to_fall_s) && std::isfinite(out.stability_index))) {
       out.ok = false;

@@ -90,6 +90,28 @@ class Recorder {
   Trajectory& out_;
 };
 
+// The peak horizontal distance of the COM's projection from the BOS centroid,
+// over every state the integrator reaches (each internal step, not only the
+// output grid, so the metric does not depend on the output rate).
+class ExcursionTracker {
+ public:
+  explicit ExcursionTracker(const StanceModel& model) : model_(model) {}
+
+  void observe(const State& s) {
+    model_.system().system().realize(s, Stage::Position);
+    const std::vector<Point2> hull = model_.base_of_support(s);
+    if (hull.empty()) return;  // no foot on the platform: no BOS to measure from
+    const Vec3 com = model_.com(s);
+    const Point2 centre = hull_centroid(hull);
+    peak_m_ = std::max(peak_m_, std::hypot(com[0] - centre[0], com[2] - centre[1]));
+  }
+  double peak_m() const { return peak_m_; }
+
+ private:
+  const StanceModel& model_;
+  double peak_m_ = 0.0;
+};
+
 void finish_standing(PerturbationOutcome& out, double t_end_s) {
   out.ok = true;
   out.fell = false;
@@ -169,6 +191,7 @@ PerturbationOutcome simulate_perturbation(const StanceModel& model, const State&
   const double t0 = initial.getTime();
   const TrajectoryLayout layout = trajectory_layout(model, settings, t0);
   Recorder recorder(model, layout, out.trajectory);
+  ExcursionTracker excursion(model);
   std::unique_ptr<Integrator> integ;
   try {
     integ = make_integrator(settings.integrator, model.system().system());
@@ -180,12 +203,14 @@ PerturbationOutcome simulate_perturbation(const StanceModel& model, const State&
     // report interval stays stoppable. The steps themselves are the same.
     integ->setReturnEveryInternalStep(true);
     integ->initialize(initial);
+    excursion.observe(integ->getState());
     if (settings.record_trajectory) recorder.record(integ->getState());
     for (long k = 1;; ++k) {
       const double t_report = std::min(t0 + double(k) / settings.output_rate_Hz, settings.t_end_s);
       Integrator::SuccessfulStepStatus status;
       do {
         status = integ->stepTo(t_report, settings.t_end_s);
+        excursion.observe(integ->getState());
         if (cancel.load(std::memory_order_relaxed)) throw std::runtime_error("cancelled");
         if (elapsed_s() > settings.wall_clock_limit_s)
           throw std::runtime_error(fmt::format("wall-clock limit of {} s exceeded at t = {:.4f} s",
@@ -210,6 +235,7 @@ PerturbationOutcome simulate_perturbation(const StanceModel& model, const State&
         break;
       }
     }
+    out.com_excursion_max_m = excursion.peak_m();
   } catch (const std::exception& e) {
     out.ok = false;
     out.error = e.what();

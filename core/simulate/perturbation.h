@@ -9,6 +9,7 @@
 
 #include "core/muscle/srs.h"
 #include "core/simulate/stance_model.h"
+#include "core/simulate/task_metrics.h"
 #include "core/simulate/trajectory.h"
 
 namespace stancesweep::simulate {
@@ -44,14 +45,12 @@ struct IntegrationSettings {
 // Integrator names the settings accept (docs/specification.md).
 const std::vector<std::string>& integrator_names();
 
-struct PerturbationOutcome {
+// The metrics (time_to_fall_s: fall_time_s, or t_end when standing) and how the run went.
+struct PerturbationOutcome : TaskMetrics {
   bool ok = false;
   std::string error;             // why a failed run failed
-  bool fell = false;
   double fall_time_s = 0.0;      // simulation time of the fall (midpoint of the event window)
   double fall_time_uncertainty_s = 0.0;  // half the localisation window
-  double time_to_fall_s = 0.0;   // fall_time_s, or t_end when standing (time from t = 0)
-  double stability_index = 0.0;
   long steps = 0, attempted_steps = 0, realizations = 0;
   double wall_time_s = 0.0;
   Trajectory trajectory;

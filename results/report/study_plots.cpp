@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <array>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -50,7 +52,7 @@ double if_done(const LevelRecord& level, const std::function<double(const LevelR
 // One point per target level at x = its target.
 PlotSeries over_targets(PlotSeries series, const std::vector<const LevelRecord*>& levels,
                         const std::function<double(const LevelRecord&)>& value) {
-  for (const LevelRecord* l : levels) series.points.push_back({l->definition.target_knee_stiffness_Nm_per_rad, value(*l)});
+  for (const LevelRecord* l : levels) series.points.push_back({l->definition.target_stiffness_Nm_per_rad, value(*l)});
   return series;
 }
 
@@ -121,7 +123,7 @@ std::vector<std::size_t> muscle_indices(const StudyView& study, const std::vecto
 }  // namespace
 
 std::string level_label(const LevelDefinition& level) {
-  return level.is_base ? std::string("base") : fmt::format("{} Nm/rad", level.target_knee_stiffness_Nm_per_rad);
+  return level.is_base ? std::string("base") : fmt::format("{} Nm/rad", level.target_stiffness_Nm_per_rad);
 }
 
 Figure stability_figure(const StudyView& study) {
@@ -208,25 +210,23 @@ Figure joint_stiffness_figure(const StudyView& study) {
                               "flexion stiffness (Nm/rad), mean of both legs");
   plot.legend_title = "joint, estimate";
   std::vector<const LevelRecord*> levels = study.target_levels();
+  using L = optimize::LevelMetrics;
   struct Estimate {
     const char* name;
-    JointStiffness LevelResult::*member;
+    std::array<double L::*, 3> hip_knee_ankle;
     LineStyle style;
   };
-  struct Joint {
-    const char* name;
-    double JointStiffness::*member;
-  };
-  for (Estimate e :
-       {Estimate{"SRS", &LevelResult::achieved_srs, LineStyle::Solid}, Estimate{"Hill", &LevelResult::achieved_hill, LineStyle::Dashed}})
-    for (Joint j : {Joint{"hip", &JointStiffness::hip_Nm_per_rad}, Joint{"knee", &JointStiffness::knee_Nm_per_rad},
-                    Joint{"ankle", &JointStiffness::ankle_Nm_per_rad}}) {
-      PlotSeries style{fmt::format("{}_{}", j.name, e.name), fmt::format("{}, {}", j.name, e.name), joint_colour(j.name), e.style};
+  for (Estimate e : {Estimate{"SRS", {&L::hip_stiffness_srs, &L::knee_stiffness_srs, &L::ankle_stiffness_srs}, LineStyle::Solid},
+                     Estimate{"Hill", {&L::hip_stiffness_hill, &L::knee_stiffness_hill, &L::ankle_stiffness_hill}, LineStyle::Dashed}})
+    for (std::size_t j = 0; j < 3; ++j) {
+      const char* joint = std::array{"hip", "knee", "ankle"}[j];
+      double L::*member = e.hip_knee_ankle[j];
+      PlotSeries style{fmt::format("{}_{}", joint, e.name), fmt::format("{}, {}", joint, e.name), joint_colour(joint), e.style};
       plot.series.push_back(over_targets(
-          style, levels, [&](const LevelRecord& l) { return if_done(l, [&](const LevelResult& r) { return (r.*e.member).*j.member; }); }));
+          style, levels, [&](const LevelRecord& l) { return if_done(l, [&](const LevelResult& r) { return r.*member; }); }));
     }
   PlotSeries targets{"target", "target (knee)", "#444444", LineStyle::Dotted};
-  plot.series.push_back(over_targets(targets, levels, [](const LevelRecord& l) { return l.definition.target_knee_stiffness_Nm_per_rad; }));
+  plot.series.push_back(over_targets(targets, levels, [](const LevelRecord& l) { return l.definition.target_stiffness_Nm_per_rad; }));
   if (!any_value({plot.series.begin(), plot.series.end() - 1})) plot.note = "no co-activation level is optimised yet";
   return {"figure-joint-stiffness",
           "Achieved joint stiffness versus target knee stiffness",

@@ -39,7 +39,7 @@ std::vector<const LevelRecord*> StudyView::target_levels() const {
   for (const LevelRecord& l : levels)
     if (!l.definition.is_base) out.push_back(&l);
   std::sort(out.begin(), out.end(), [](const LevelRecord* a, const LevelRecord* b) {
-    return a->definition.target_knee_stiffness_Nm_per_rad < b->definition.target_knee_stiffness_Nm_per_rad;
+    return a->definition.target_stiffness_Nm_per_rad < b->definition.target_stiffness_Nm_per_rad;
   });
   return out;
 }

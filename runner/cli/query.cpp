@@ -1,6 +1,10 @@
 #include <iostream>
 #include <optional>
 
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "results/layout.h"
 #include "results/query/format.h"
 #include "results/query/select.h"
 #include "results/store.h"
@@ -19,9 +23,21 @@ struct QueryOptions {
   std::string format = "table";
   std::string sort;
   std::optional<std::size_t> limit;
+  bool describe = false;
 };
 
+// The table's columns with their types, units and descriptions, as this version writes them into stores.
+int describe_columns(const QueryOptions& o) {
+  const results::layout::TableSpec* spec = results::layout::find_row_table(o.table);
+  if (!spec)
+    throw InputError({"", 0, "--describe"}, fmt::format("--describe lists the columns of configs, levels, tasks or overall; {} has a "
+                                                        "level_id column and one column per muscle", o.table));
+  std::cout << results::query::render(results::layout::describe(*spec), results::query::parse_format(o.format));
+  return kExitSuccess;
+}
+
 int run_query(const QueryOptions& o) {
+  if (o.describe) return describe_columns(o);
   // The expression is checked before the store is read, so a typo fails fast.
   results::query::Filter keep_all;
   results::query::Filter filter = o.where.empty() ? keep_all : results::query::parse_where(o.where);
@@ -49,6 +65,7 @@ void add_query_command(CLI::App& app, Action& action) {
   cmd->add_option("--columns", o->columns, "Comma-separated columns to print (default: all, in store order)");
   cmd->add_option("--sort", o->sort, "Order rows by these comma-separated columns, each COL, COL:asc or COL:desc (NaN last; default: store order)");
   cmd->add_option("--limit", o->limit, "Print at most N rows (after --where and --sort)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--describe", o->describe, "List the table's columns with their type, units and description instead of its rows");
   cmd->add_option("--format", o->format, "Output format")
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(results::query::kFormatNames), std::end(results::query::kFormatNames))))
       ->capture_default_str();

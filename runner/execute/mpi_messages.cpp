@@ -1,6 +1,8 @@
 #include "runner/execute/mpi_messages.h"
 
 #include <cstring>
+#include <span>
+#include <variant>
 #include <stdexcept>
 #include <type_traits>
 
@@ -71,18 +73,15 @@ class Reader {
   std::size_t at_ = 0;
 };
 
-void put_stiffness(Writer& w, const results::JointStiffness& s) {
-  w.put(s.hip_Nm_per_rad);
-  w.put(s.knee_Nm_per_rad);
-  w.put(s.ankle_Nm_per_rad);
+// Every metric of the table, in its order (the same order both ways).
+template <typename Metrics>
+void put_metrics(Writer& w, std::span<const metrics::Descriptor<Metrics>> table, const Metrics& m) {
+  for (const auto& d : table) std::visit([&](auto p) { w.put(m.*p); }, d.member);
 }
 
-results::JointStiffness get_stiffness(Reader& r) {
-  results::JointStiffness s;
-  s.hip_Nm_per_rad = r.get<double>();
-  s.knee_Nm_per_rad = r.get<double>();
-  s.ankle_Nm_per_rad = r.get<double>();
-  return s;
+template <typename Metrics>
+void get_metrics(Reader& r, std::span<const metrics::Descriptor<Metrics>> table, Metrics& m) {
+  for (const auto& d : table) std::visit([&](auto p) { m.*p = r.get<std::remove_reference_t<decltype(m.*p)>>(); }, d.member);
 }
 
 void put_level(Writer& w, const results::LevelResult& l) {
@@ -90,15 +89,7 @@ void put_level(Writer& w, const results::LevelResult& l) {
   w.put(l.ok);
   w.put(l.opt_status);
   w.put(l.error);
-  w.put(l.iterations);
-  w.put(l.objective);
-  w.put(l.max_constraint_violation);
-  w.put(l.kkt_residual);
-  w.put(l.converged);
-  w.put(l.muscles_at_bounds);
-  w.put(l.max_activation);
-  put_stiffness(w, l.achieved_srs);
-  put_stiffness(w, l.achieved_hill);
+  put_metrics<optimize::LevelMetrics>(w, optimize::level_metric_descriptors(), l);
   w.put(l.activations);
   w.put(l.tendon_forces_N);
   w.put(l.wall_time_s);
@@ -110,15 +101,7 @@ results::LevelResult get_level(Reader& r) {
   l.ok = r.get<bool>();
   l.opt_status = r.get<std::string>();
   l.error = r.get<std::string>();
-  l.iterations = r.get<std::int64_t>();
-  l.objective = r.get<double>();
-  l.max_constraint_violation = r.get<double>();
-  l.kkt_residual = r.get<double>();
-  l.converged = r.get<bool>();
-  l.muscles_at_bounds = r.get<std::int64_t>();
-  l.max_activation = r.get<double>();
-  l.achieved_srs = get_stiffness(r);
-  l.achieved_hill = get_stiffness(r);
+  get_metrics<optimize::LevelMetrics>(r, optimize::level_metric_descriptors(), l);
   l.activations = r.get<std::vector<double>>();
   l.tendon_forces_N = r.get<std::vector<double>>();
   l.wall_time_s = r.get<double>();
@@ -138,9 +121,7 @@ void put_task(Writer& w, const results::TaskResult& t) {
   w.put(t.task_id);
   w.put(t.ok);
   w.put(t.error);
-  w.put(t.time_to_fall_s);
-  w.put(t.stability_index);
-  w.put(t.fell);
+  put_metrics<simulate::TaskMetrics>(w, simulate::task_metric_descriptors(), t);
   w.put(t.wall_time_s);
   w.put(t.integrator_steps);
   w.put<std::uint64_t>(t.trajectory.samples);
@@ -152,9 +133,7 @@ results::TaskResult get_task(Reader& r) {
   t.task_id = r.get<std::int64_t>();
   t.ok = r.get<bool>();
   t.error = r.get<std::string>();
-  t.time_to_fall_s = r.get<double>();
-  t.stability_index = r.get<double>();
-  t.fell = r.get<bool>();
+  get_metrics<simulate::TaskMetrics>(r, simulate::task_metric_descriptors(), t);
   t.wall_time_s = r.get<double>();
   t.integrator_steps = r.get<std::int64_t>();
   t.trajectory.samples = static_cast<std::size_t>(r.get<std::uint64_t>());

@@ -1,5 +1,8 @@
 #include "runner/execute/simulation_json.h"
 
+#include <span>
+#include <variant>
+
 #include "runner/spec/sweep_spec.h"
 
 namespace stancesweep::execute {
@@ -8,7 +11,11 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json stiffness_json(double hip, double knee, double ankle) { return {{"hip", hip}, {"knee", knee}, {"ankle", ankle}}; }
+// One key per metric, named and valued as the store's column (a flag as true/false).
+template <typename Metrics>
+void add_metrics(json& out, std::span<const metrics::Descriptor<Metrics>> table, const Metrics& m) {
+  for (const metrics::Descriptor<Metrics>& d : table) std::visit([&](auto p) { out[std::string(d.name)] = m.*p; }, d.member);
+}
 
 json per_muscle(const std::vector<std::string>& names, const std::vector<double>& values) {
   json out = json::object();
@@ -17,18 +24,12 @@ json per_muscle(const std::vector<std::string>& names, const std::vector<double>
 }
 
 json level_json(const runner::LevelOutcome& l, const simulate::TrajectoryLayout& layout) {
-  return {{"ok", l.ok},
-          {"status", l.status},
-          {"error", l.error},
-          {"iterations", l.iterations},
-          {"objective", l.objective},
-          {"max_constraint_violation", l.max_constraint_violation},
-          {"max_activation", l.max_activation},
-          {"achieved_stiffness_srs_Nm_per_rad", stiffness_json(l.hip_stiffness_srs, l.knee_stiffness_srs, l.ankle_stiffness_srs)},
-          {"achieved_stiffness_hill_Nm_per_rad", stiffness_json(l.hip_stiffness_hill, l.knee_stiffness_hill, l.ankle_stiffness_hill)},
-          {"activations", per_muscle(layout.muscle_names, l.activations)},
-          {"tendon_forces_N", per_muscle(layout.muscle_names, l.muscle_forces_N)},
-          {"wall_time_s", l.wall_time_s}};
+  json out = {{"ok", l.ok}, {"opt_status", l.status}, {"error", l.error}};
+  add_metrics<optimize::LevelMetrics>(out, optimize::level_metric_descriptors(), l);
+  out["activations"] = per_muscle(layout.muscle_names, l.activations);
+  out["tendon_forces_N"] = per_muscle(layout.muscle_names, l.muscle_forces_N);
+  out["wall_time_s"] = l.wall_time_s;
+  return out;
 }
 
 template <typename T>
@@ -62,18 +63,16 @@ json trajectory_json(const simulate::Trajectory& t, const simulate::TrajectoryLa
   return out;
 }
 
-// A failed simulation has no outcome: null, as the store leaves it unset.
-json outcome_or_null(bool ok, auto value) { return ok ? json(value) : json(nullptr); }
-
 json task_json(const runner::TaskOutcome& t, const simulate::TrajectoryLayout& layout) {
-  return {{"ok", t.ok},
-          {"error", t.error},
-          {"time_to_fall_s", outcome_or_null(t.ok, t.time_to_fall_s)},
-          {"fell", outcome_or_null(t.ok, t.fell)},
-          {"stability_index", outcome_or_null(t.ok, t.stability_index)},
-          {"wall_time_s", t.wall_time_s},
-          {"integrator_steps", t.integrator_steps},
-          {"trajectory", trajectory_json(t.trajectory, layout)}};
+  json out = {{"ok", t.ok}, {"error", t.error}};
+  // A failed simulation has no metrics: null, as the store leaves them unset.
+  if (t.ok) add_metrics<simulate::TaskMetrics>(out, simulate::task_metric_descriptors(), t);
+  else
+    for (const simulate::TaskMetricDescriptor& d : simulate::task_metric_descriptors()) out[std::string(d.name)] = nullptr;
+  out["wall_time_s"] = t.wall_time_s;
+  out["integrator_steps"] = t.integrator_steps;
+  out["trajectory"] = trajectory_json(t.trajectory, layout);
+  return out;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "runner/spec/sha256.h"
+#include "runner/spec/spec_reader.h"
 
 namespace stancesweep::execute {
 
@@ -39,7 +40,9 @@ results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, cons
                                                const simulate::TrajectoryLayout& layout, const std::string& tool_version) {
   results::StudyDefinition study;
   study.provenance = provenance_of(spec, tool_version);
-  for (const plan::Level& level : plan.levels) study.levels.push_back({level.level_id, level.is_base, level.target_Nm_per_rad});
+  for (const plan::Level& level : plan.levels)
+    study.levels.push_back({level.level_id, level.is_base, level.target_Nm_per_rad,
+                            level.is_base ? std::string() : spec::spec_at(spec, level.axis_values).coactivation.target_joint});
   for (const plan::Config& config : plan.configs)
     study.configs.push_back({config.config_id, spec::to_string(config.muscle_model), plan.levels[config.level].level_id});
   for (const plan::Task& task : plan.tasks) study.tasks.push_back({task.task_id, plan.configs[task.config].config_id, task.displacement_m});
@@ -55,15 +58,7 @@ results::LevelResult to_level_result(const plan::Level& level, const runner::Lev
   r.ok = outcome.ok;
   r.opt_status = outcome.status;
   r.error = outcome.error;
-  r.iterations = outcome.iterations;
-  r.objective = outcome.objective;
-  r.max_constraint_violation = outcome.max_constraint_violation;
-  r.kkt_residual = outcome.kkt_residual;
-  r.converged = outcome.converged;
-  r.muscles_at_bounds = outcome.muscles_at_bounds;
-  r.max_activation = outcome.max_activation;
-  r.achieved_srs = {outcome.hip_stiffness_srs, outcome.knee_stiffness_srs, outcome.ankle_stiffness_srs};
-  r.achieved_hill = {outcome.hip_stiffness_hill, outcome.knee_stiffness_hill, outcome.ankle_stiffness_hill};
+  static_cast<optimize::LevelMetrics&>(r) = outcome;
   r.activations = or_unknown(outcome.activations, muscle_count);
   r.tendon_forces_N = or_unknown(outcome.muscle_forces_N, muscle_count);
   r.wall_time_s = outcome.wall_time_s;
@@ -75,19 +70,7 @@ runner::LevelOutcome to_level_outcome(const results::LevelResult& r) {
   o.ok = r.ok;
   o.status = r.opt_status;
   o.error = r.error;
-  o.iterations = static_cast<int>(r.iterations);
-  o.objective = r.objective;
-  o.max_constraint_violation = r.max_constraint_violation;
-  o.kkt_residual = r.kkt_residual;
-  o.converged = r.converged;
-  o.muscles_at_bounds = static_cast<int>(r.muscles_at_bounds);
-  o.max_activation = r.max_activation;
-  o.hip_stiffness_srs = r.achieved_srs.hip_Nm_per_rad;
-  o.knee_stiffness_srs = r.achieved_srs.knee_Nm_per_rad;
-  o.ankle_stiffness_srs = r.achieved_srs.ankle_Nm_per_rad;
-  o.hip_stiffness_hill = r.achieved_hill.hip_Nm_per_rad;
-  o.knee_stiffness_hill = r.achieved_hill.knee_Nm_per_rad;
-  o.ankle_stiffness_hill = r.achieved_hill.ankle_Nm_per_rad;
+  static_cast<optimize::LevelMetrics&>(o) = r;
   o.activations = r.activations;
   o.muscle_forces_N = r.tendon_forces_N;
   o.wall_time_s = r.wall_time_s;
@@ -100,11 +83,7 @@ results::TaskResult to_task_result(const plan::Task& task, runner::TaskOutcome&&
   r.ok = outcome.ok;
   r.error = std::move(outcome.error);
   // A failed simulation has no time to fall; its steps and partial trajectory still tell how far it got.
-  if (outcome.ok) {
-    r.time_to_fall_s = outcome.time_to_fall_s;
-    r.stability_index = outcome.stability_index;
-    r.fell = outcome.fell;
-  }
+  if (outcome.ok) static_cast<simulate::TaskMetrics&>(r) = outcome;
   r.wall_time_s = outcome.wall_time_s;
   r.integrator_steps = outcome.integrator_steps;
   r.trajectory = std::move(outcome.trajectory);

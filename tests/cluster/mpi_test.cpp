@@ -49,7 +49,7 @@ TEST(MpiMessages, ResultsTravelBitForBit) {
   level.converged = true;
   level.muscles_at_bounds = 11;
   level.activations = {0.25, std::nan("0x5")};  // a NaN payload is kept too
-  level.achieved_srs.knee_Nm_per_rad = -0.0;
+  level.knee_stiffness_srs = -0.0;
   report.levels.push_back(level);
   results::TaskResult task;
   task.task_id = 9006927246888964844;
@@ -72,7 +72,7 @@ TEST(MpiMessages, ResultsTravelBitForBit) {
   EXPECT_EQ(back.levels[0].kkt_residual, 2.5e-14);
   EXPECT_TRUE(back.levels[0].converged);
   EXPECT_EQ(back.levels[0].muscles_at_bounds, 11);
-  EXPECT_TRUE(std::signbit(back.levels[0].achieved_srs.knee_Nm_per_rad));
+  EXPECT_TRUE(std::signbit(back.levels[0].knee_stiffness_srs));
   EXPECT_EQ(back.tasks[0].error, task.error);
   EXPECT_EQ(back.tasks[0].trajectory.bos_vertices, task.trajectory.bos_vertices);
 }

@@ -44,8 +44,8 @@ ax = ss.plot_overall(store)
 drawn = lines(ax)
 for model in ("hill", "srs"):
     rows = overall[overall.muscle_model == model].merge(configs[["config_id", "is_base"]], on="config_id")
-    targets = rows[~rows.is_base].sort_values("target_knee_stiffness")
-    same(drawn[f"overall-{model}"].get_xdata(), targets.target_knee_stiffness)
+    targets = rows[~rows.is_base].sort_values("target_stiffness_Nm_per_rad")
+    same(drawn[f"overall-{model}"].get_xdata(), targets.target_stiffness_Nm_per_rad)
     same(drawn[f"overall-{model}"].get_ydata(), targets.overall_stability)
     same(drawn[f"overall-{model}-base"].get_ydata(), [rows[rows.is_base].overall_stability.iloc[0]] * 2)
     assert drawn[f"overall-{model}-base"].get_linestyle() == "--"
@@ -93,7 +93,7 @@ save(top.figure, "trajectory")
 
 # Activations of the muscles above 10 % at the highest target level done, over the targets.
 levels = ss.levels(store)
-targets = levels[~levels.is_base].sort_values("target_knee_stiffness")
+targets = levels[~levels.is_base].sort_values("target_stiffness_Nm_per_rad")
 act = ss.activations(store).set_index("level_id").loc[targets.level_id]
 above = [m for m in act.columns if act.iloc[-1][m] > ss.ACTIVATION_SHOWN]
 ax = ss.plot_activations(store)
@@ -101,7 +101,7 @@ drawn = lines(ax)
 # The dry physics' activations differ between legs, so every muscle above is its own curve.
 assert sorted(drawn) == sorted(above), sorted(drawn)
 for muscle, line in drawn.items():
-    same(line.get_xdata(), targets.target_knee_stiffness)
+    same(line.get_xdata(), targets.target_stiffness_Nm_per_rad)
     same(line.get_ydata(), act[muscle])
 save(ax.figure, "activations")
 

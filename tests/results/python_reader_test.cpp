@@ -73,7 +73,7 @@ TEST(PythonReader, ReadsEveryTableAndATrajectoryWhileAWriterHoldsTheStore) {
   store.commit_tasks(tasks);
 
   Json expected;
-  expected["tables"]["configs"] = expected_table(store.table("configs"), {"config_id", "target_knee_stiffness", "is_base"});
+  expected["tables"]["configs"] = expected_table(store.table("configs"), {"config_id", "target_stiffness_Nm_per_rad", "is_base"});
   expected["tables"]["levels"] = expected_table(store.table("levels"), {"level_id", "status", "opt_status", "achieved_knee_stiffness"});
   expected["tables"]["tasks"] = expected_table(store.table("tasks"), {"task_id", "status", "stability_index", "fell", "error",
                                                                       "commit_count"});
@@ -88,6 +88,7 @@ TEST(PythonReader, ReadsEveryTableAndATrajectoryWhileAWriterHoldsTheStore) {
                           {"overrides", p.overrides},     {"model_sha256", p.model_sha256}, {"tool_version", p.tool_version},
                           {"format_version", 1},          {"updated_utc", store.metadata().updated_utc}};
   expected["foreign_file"] = foreign_hdf5_file(dir);
+  expected["format_v1_store"] = test::source_path("tests/data/format_v1.h5");  // opened read-only
   test::write_text(dir + "/expected.json", expected.dump(1));
 
   std::string command = "PYTHONPATH='" + test::source_path("tools/python") + "' /usr/bin/python3 -B '" +

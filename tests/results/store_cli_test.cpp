@@ -151,16 +151,31 @@ TEST(QueryCommand, CsvHeadersAreExactlyTheColumnNames) {
   std::vector<std::string> header;
   std::istringstream first_line(r.out.substr(0, r.out.find('\n')));
   for (std::string name; std::getline(first_line, name, ',');) header.push_back(name);
-  for (const char* contract : {"task_id", "config_id", "muscle_model", "target_knee_stiffness", "displacement", "status",
+  for (const char* contract : {"task_id", "config_id", "muscle_model", "target_stiffness_Nm_per_rad", "displacement", "status",
                                "time_to_fall", "stability_index", "fell", "sim_wall_time", "integrator_steps", "error"})
     EXPECT_NE(std::find(header.begin(), header.end(), contract), header.end()) << contract;
+}
+
+TEST(QueryCommand, DescribeListsEveryColumnWithItsUnitAndDescription) {
+  PartialStore p = partial_store("query-describe");
+  test::CommandResult r = test::run_stancesweep("query " + shell_quoted(p.path) + " --table tasks --describe --format csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "column,type,units,description");
+  EXPECT_NE(r.out.find("\ncom_excursion_max_m,float64,m,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\ntime_to_fall,float64,s,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nstability_index,float64,,"), std::string::npos) << r.out;
+  std::size_t lines = static_cast<std::size_t>(std::count(r.out.begin(), r.out.end(), '\n'));
+  EXPECT_EQ(lines, Store::open(p.path, Store::Access::ReadOnly).table("tasks").columns().size() + 1);
+  test::CommandResult bad = test::run_stancesweep("query " + shell_quoted(p.path) + " --table activations --describe");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--describe"), std::string::npos) << bad.err;
 }
 
 TEST(QueryCommand, WhereAndColumnsSelectRowsAndColumns) {
   PartialStore p = partial_store("query-where");
   test::CommandResult r = test::run_stancesweep("query " + shell_quoted(p.path) +
-                                                " --table tasks --format json --columns task_id,muscle_model,target_knee_stiffness "
-                                                "--where 'muscle_model == \"srs\" and target_knee_stiffness >= 300'");
+                                                " --table tasks --format json --columns task_id,muscle_model,target_stiffness_Nm_per_rad "
+                                                "--where 'muscle_model == \"srs\" and target_stiffness_Nm_per_rad >= 300'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto rows = nlohmann::json::parse(r.out);
   std::size_t expected = 0;
@@ -169,7 +184,7 @@ TEST(QueryCommand, WhereAndColumnsSelectRowsAndColumns) {
   for (const auto& row : rows) {
     EXPECT_EQ(row.size(), 3u);
     EXPECT_EQ(row["muscle_model"], "srs");
-    EXPECT_EQ(row["target_knee_stiffness"], 300.0);
+    EXPECT_EQ(row["target_stiffness_Nm_per_rad"], 300.0);
   }
   r = test::run_stancesweep("query " + shell_quoted(p.path) + " --table tasks --where 'status == \"pending\"' --columns task_id");
   EXPECT_EQ(r.exit_code, 0) << r.err;

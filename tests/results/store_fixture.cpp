@@ -94,8 +94,12 @@ results::LevelResult result_for(const results::StudyDefinition& study, const res
   r.objective = fraction(id, 2);
   r.max_constraint_violation = 1e-9 * fraction(id, 3);
   r.max_activation = fraction(id, 4);
-  r.achieved_srs = {100 * fraction(id, 5), 100 * fraction(id, 6), 100 * fraction(id, 7)};
-  r.achieved_hill = {10 * fraction(id, 8), 10 * fraction(id, 9), 10 * fraction(id, 10)};
+  r.hip_stiffness_srs = 100 * fraction(id, 5);
+  r.knee_stiffness_srs = 100 * fraction(id, 6);
+  r.ankle_stiffness_srs = 100 * fraction(id, 7);
+  r.hip_stiffness_hill = 10 * fraction(id, 8);
+  r.knee_stiffness_hill = 10 * fraction(id, 9);
+  r.ankle_stiffness_hill = 10 * fraction(id, 10);
   for (std::size_t m = 0; m < study.muscle_names.size(); ++m) {
     r.activations.push_back(fraction(id, 20 + static_cast<int>(m)));
     r.tendon_forces_N.push_back(1000 * fraction(id, 40 + static_cast<int>(m)));

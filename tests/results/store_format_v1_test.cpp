@@ -7,6 +7,7 @@
 // models/gait2354.osim; the CSV files are that build's `query --format csv` output.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -48,10 +49,26 @@ TEST(StoreFormatV1, QueriesGiveTheTablesItWasWrittenWith) {
   std::string unquoted = tasks.out;
   std::erase(unquoted, '"');
   EXPECT_EQ(unquoted, test::read_text(test::source_path("tests/data/format_v1_tasks.csv")));
-  test::CommandResult levels =
-      test::run_stancesweep("query '" + path + "' --table levels --format csv --columns level_id,is_base,target_knee_stiffness,status,achieved_hip_stiffness");
+  // Format 1's target_knee_stiffness reads as target_stiffness_Nm_per_rad, with the same values.
+  test::CommandResult levels = test::run_stancesweep(
+      "query '" + path + "' --table levels --format csv --columns level_id,is_base,target_stiffness_Nm_per_rad,status,achieved_hip_stiffness");
   ASSERT_EQ(levels.exit_code, 0) << levels.err;
-  EXPECT_EQ(levels.out, test::read_text(test::source_path("tests/data/format_v1_levels.csv")));
+  std::string expected = test::read_text(test::source_path("tests/data/format_v1_levels.csv"));
+  std::string_view old_name = "target_knee_stiffness";
+  ASSERT_NE(expected.find(old_name), std::string::npos);
+  expected.replace(expected.find(old_name), old_name.size(), "target_stiffness_Nm_per_rad");
+  EXPECT_EQ(levels.out, expected);
+}
+
+TEST(StoreFormatV1, ColumnsOfLaterFormatsReadAsUnknown) {
+  Store store = Store::open(copy_of_v1_store("v1-new-columns"), Store::Access::ReadOnly);
+  Table tasks = store.table("tasks");
+  for (double excursion : tasks.doubles("com_excursion_max_m")) EXPECT_TRUE(std::isnan(excursion));
+  for (const char* name : {"configs", "levels", "tasks", "overall"}) {
+    Table table = store.table(name);
+    for (const std::string& joint : table.strings("target_joint")) EXPECT_EQ(joint, "") << name;
+  }
+  EXPECT_EQ(store.table("levels").doubles("target_stiffness_Nm_per_rad").size(), 2u);
 }
 
 TEST(StoreFormatV1, TrajectoriesReadBack) {

@@ -62,7 +62,26 @@ def main(store, expected_file):
         check(False, "a foreign HDF5 file was read as a store")
     except ss.StoreFormatError as e:
         check(want["foreign_file"] in str(e), f"the error names the file: {e}")
+    check_formats(store, want["format_v1_store"])
     print("stancesweep_store: every check passed")
+
+
+def check_formats(store, v1_store):
+    """A format-2 store carries units; a format-1 store reads under the format-2 column names."""
+    check(ss.metadata(store)["format_version"] == 2, "the C++ tests write format 2")
+    units = ss.units(store, "tasks")
+    check(units["com_excursion_max_m"] == "m" and units["time_to_fall"] == "s" and units["stability_index"] == "",
+          f"units of tasks: {units}")
+    check("com_excursion_max_m" in ss.tasks(store).columns, "format 2 has com_excursion_max_m")
+    check(ss.metadata(v1_store)["format_version"] == 1, "tests/data/format_v1.h5 is format 1")
+    for name in ("configs", "levels", "tasks", "overall"):
+        frame = ss.load_table(v1_store, name)
+        check("target_stiffness_Nm_per_rad" in frame.columns and "target_knee_stiffness" not in frame.columns,
+              f"format 1 {name}: {list(frame.columns)}")
+        check(list(frame.target_joint) == [""] * len(frame), f"format 1 {name}: target_joint {list(frame.target_joint)}")
+    levels = ss.levels(v1_store)
+    check(levels.target_stiffness_Nm_per_rad.iloc[1] == 300.0, f"format 1 targets {list(levels.target_stiffness_Nm_per_rad)}")
+    check(ss.units(v1_store, "tasks") == {}, "format 1 has no units attributes")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@
 
 #include "core/common/input_error.h"
 #include "results/overall.h"
+#include "results/layout.h"
 #include "results/store.h"
 #include "tests/results/store_fixture.h"
 #include "tests/support/test_paths.h"
@@ -52,12 +53,12 @@ void expect_same_level(const LevelResult& a, const LevelResult& b) {
   EXPECT_EQ(a.iterations, b.iterations) << a.level_id;
   for (auto [x, y] : {std::pair{a.objective, b.objective}, {a.max_constraint_violation, b.max_constraint_violation},
                       {a.max_activation, b.max_activation}, {a.wall_time_s, b.wall_time_s},
-                      {a.achieved_srs.hip_Nm_per_rad, b.achieved_srs.hip_Nm_per_rad},
-                      {a.achieved_srs.knee_Nm_per_rad, b.achieved_srs.knee_Nm_per_rad},
-                      {a.achieved_srs.ankle_Nm_per_rad, b.achieved_srs.ankle_Nm_per_rad},
-                      {a.achieved_hill.hip_Nm_per_rad, b.achieved_hill.hip_Nm_per_rad},
-                      {a.achieved_hill.knee_Nm_per_rad, b.achieved_hill.knee_Nm_per_rad},
-                      {a.achieved_hill.ankle_Nm_per_rad, b.achieved_hill.ankle_Nm_per_rad}})
+                      {a.hip_stiffness_srs, b.hip_stiffness_srs},
+                      {a.knee_stiffness_srs, b.knee_stiffness_srs},
+                      {a.ankle_stiffness_srs, b.ankle_stiffness_srs},
+                      {a.hip_stiffness_hill, b.hip_stiffness_hill},
+                      {a.knee_stiffness_hill, b.knee_stiffness_hill},
+                      {a.ankle_stiffness_hill, b.ankle_stiffness_hill}})
     EXPECT_TRUE(same_bits(x, y)) << a.level_id;
   EXPECT_TRUE(same_bits(a.activations, b.activations)) << a.level_id;
   EXPECT_TRUE(same_bits(a.tendon_forces_N, b.tendon_forces_N)) << a.level_id;
@@ -142,7 +143,7 @@ TEST(StoreRoundTrip, EveryTableAndTrajectoryReadsBackAsCommitted) {
     EXPECT_TRUE(same_bits(o.stability.normalized, want.normalized)) << o.config_id;
   }
   StoreMetadata meta = store.metadata();
-  EXPECT_EQ(meta.format_version, 1);
+  EXPECT_EQ(meta.format_version, layout::kFormatVersion);
   EXPECT_EQ(meta.tool_version, "0.1.0-test");
   EXPECT_FALSE(meta.created_utc.empty());
   EXPECT_GE(meta.updated_utc, meta.created_utc);
@@ -154,12 +155,12 @@ TEST(StoreRoundTrip, GenericTablesCarryTheInterfaceColumns) {
   Store store = Store::create(path, study);
   store.commit_levels(test::results_for_levels(study));
   const std::map<std::string, std::vector<std::string>> required{
-      {"configs", {"config_id", "muscle_model", "level_id", "target_knee_stiffness", "is_base"}},
-      {"levels", {"level_id", "target_knee_stiffness", "opt_status", "achieved_hip_stiffness", "achieved_knee_stiffness",
+      {"configs", {"config_id", "muscle_model", "level_id", "target_stiffness_Nm_per_rad", "is_base"}},
+      {"levels", {"level_id", "target_stiffness_Nm_per_rad", "opt_status", "achieved_hip_stiffness", "achieved_knee_stiffness",
                   "achieved_ankle_stiffness", "max_activation", "iterations"}},
-      {"tasks", {"task_id", "config_id", "muscle_model", "target_knee_stiffness", "displacement", "status", "time_to_fall",
+      {"tasks", {"task_id", "config_id", "muscle_model", "target_stiffness_Nm_per_rad", "displacement", "status", "time_to_fall",
                  "stability_index", "fell", "sim_wall_time", "integrator_steps", "error"}},
-      {"overall", {"config_id", "muscle_model", "target_knee_stiffness", "overall_stability", "overall_stability_forward",
+      {"overall", {"config_id", "muscle_model", "target_stiffness_Nm_per_rad", "overall_stability", "overall_stability_forward",
                    "overall_stability_backward", "overall_stability_normalized"}},
       {"activations", {"level_id", "soleus_r", "gasmed_r", "vasti_r"}},
   };
@@ -174,8 +175,8 @@ TEST(StoreRoundTrip, GenericTablesCarryTheInterfaceColumns) {
   EXPECT_EQ(store.table("tendon_forces").doubles("vasti_r")[1], k150.tendon_forces_N[2]);
   Table configs = store.table("configs");
   EXPECT_EQ(configs.ints("is_base")[0], 1);
-  EXPECT_TRUE(std::isnan(configs.doubles("target_knee_stiffness")[0]));
-  EXPECT_EQ(configs.doubles("target_knee_stiffness")[1], 150.0);
+  EXPECT_TRUE(std::isnan(configs.doubles("target_stiffness_Nm_per_rad")[0]));
+  EXPECT_EQ(configs.doubles("target_stiffness_Nm_per_rad")[1], 150.0);
   EXPECT_THROW(store.table("nonsense"), InputError);
 }
 

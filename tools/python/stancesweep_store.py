@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 FORMAT_NAME = "stancesweep-results"
-SUPPORTED_FORMAT_VERSION = 1
+SUPPORTED_FORMAT_VERSIONS = (1, 2)  # 2: units/description attributes, target_joint, target_stiffness_Nm_per_rad
 ROW_TABLES = ("configs", "levels", "tasks", "overall")
 MATRIX_TABLES = {"activations": "activation", "tendon_forces": "tendon_force"}
 # Stored as uint8 0/1 (portable to MATLAB and h5dump); read back as bool.
@@ -40,9 +40,9 @@ def open_store(path):
         if name != FORMAT_NAME:
             raise StoreFormatError(f"{path}: not a StanceSweep results store (no stancesweep_format attribute)")
         version = int(f.attrs.get("format_version", -1))
-        if version != SUPPORTED_FORMAT_VERSION:
+        if version not in SUPPORTED_FORMAT_VERSIONS:
             raise StoreFormatError(f"{path}: format version {version} is not supported (this reader reads "
-                                   f"version {SUPPORTED_FORMAT_VERSION})")
+                                   f"versions {', '.join(map(str, SUPPORTED_FORMAT_VERSIONS))})")
     except Exception:
         f.close()
         raise
@@ -145,7 +145,22 @@ def _column(name, values):
 
 def _row_table(group):
     # h5py lists members in creation order, which the store makes the documented column order.
-    return pd.DataFrame({name: _column(name, group[name][()]) for name in group.keys()})
+    # A format-1 store names the target stiffness target_knee_stiffness and has no
+    # target_joint: read under the format-2 names, as the C++ reader does.
+    frame = pd.DataFrame({_V1_NAMES.get(name, name): _column(name, group[name][()]) for name in group.keys()})
+    if "target_stiffness_Nm_per_rad" in frame and "target_joint" not in frame:
+        frame.insert(int(frame.columns.get_loc("target_stiffness_Nm_per_rad")), "target_joint", [""] * len(frame))
+    return frame
+
+
+def units(path, table):
+    """{column: unit} of a table ("" when dimensionless), from the store's `units` attributes
+    (format 2; a format-1 store has none and gives {})."""
+    with open_store(path) as f:
+        return {name: _text(d.attrs["units"]) for name, d in f[table].items() if "units" in d.attrs}
+
+
+_V1_NAMES = {"target_knee_stiffness": "target_stiffness_Nm_per_rad"}
 
 
 def _matrix_table(group, dataset):
@@ -179,8 +194,8 @@ def plot_overall(path, ax=None):
     # The overall table names each row's configuration; configs says which is the base level.
     table["is_base"] = table.config_id.map(configs(path).set_index("config_id").is_base).astype(bool)
     for model, rows in table.groupby("muscle_model", sort=False):
-        targets = rows[~rows.is_base].sort_values("target_knee_stiffness")
-        ax.plot(targets.target_knee_stiffness, targets.overall_stability, marker="o", color=_model_colour(model),
+        targets = rows[~rows.is_base].sort_values("target_stiffness_Nm_per_rad")
+        ax.plot(targets.target_stiffness_Nm_per_rad, targets.overall_stability, marker="o", color=_model_colour(model),
                 label=model, gid=f"overall-{model}")
         base = rows[rows.is_base].overall_stability
         if len(base) and np.isfinite(base.iloc[0]):
@@ -257,7 +272,7 @@ def plot_activations(path, threshold=ACTIVATION_SHOWN, ax=None):
     Returns the Axes."""
     ax = _axes(ax)
     lv = levels(path)
-    targets = lv[~lv.is_base].sort_values("target_knee_stiffness")
+    targets = lv[~lv.is_base].sort_values("target_stiffness_Nm_per_rad")
     done = targets.status == "done"
     act = activations(path).set_index("level_id").loc[targets.level_id]
     act[~done.to_numpy()] = np.nan
@@ -274,7 +289,7 @@ def plot_activations(path, threshold=ACTIVATION_SHOWN, ax=None):
                 label = muscle
             # matplotlib cycles 10 colours; a new line style for each further ten keeps curves apart.
             style = ("-", "--", ":", "-.")[len(ax.get_lines()) // 10 % 4]
-            ax.plot(targets.target_knee_stiffness, act[muscle], marker="o", linestyle=style, label=label, gid=label)
+            ax.plot(targets.target_stiffness_Nm_per_rad, act[muscle], marker="o", linestyle=style, label=label, gid=label)
         _legend(ax, "muscle", columns=2)
     ax.set_ylim(0.0, 1.0)
     ax.set_xlabel("target knee stiffness (Nm/rad)")
@@ -314,7 +329,7 @@ def _per_task_plot(path, column, muscle_model, ax):
     import matplotlib
     for model, rows in config_table.groupby("muscle_model", sort=False):
         # The base level palest, then the targets ascending, darker.
-        ordered = rows.sort_values(["is_base", "target_knee_stiffness"], ascending=[False, True])
+        ordered = rows.sort_values(["is_base", "target_stiffness_Nm_per_rad"], ascending=[False, True])
         shades = matplotlib.colormaps[MODEL_COLOUR_MAPS.get(model, "Greys")](np.linspace(0.35, 1.0, len(ordered)))
         for colour, config in zip(shades, ordered.itertuples()):
             points = task_table[task_table.config_id == config.config_id].sort_values("displacement")

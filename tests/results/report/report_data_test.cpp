@@ -72,7 +72,7 @@ std::vector<LevelRecord> target_levels(const Store& store) {
   for (const LevelRecord& l : store.levels())
     if (!l.definition.is_base) levels.push_back(l);
   std::sort(levels.begin(), levels.end(), [](const LevelRecord& a, const LevelRecord& b) {
-    return a.definition.target_knee_stiffness_Nm_per_rad < b.definition.target_knee_stiffness_Nm_per_rad;
+    return a.definition.target_stiffness_Nm_per_rad < b.definition.target_stiffness_Nm_per_rad;
   });
   return levels;
 }
@@ -87,7 +87,7 @@ void expect_over_targets(const json& series, const std::vector<LevelRecord>& lev
   ASSERT_EQ(series["points"].size(), levels.size()) << series["key"];
   for (std::size_t i = 0; i < levels.size(); ++i) {
     std::string what = fmt::format("{} at {}", series["key"].get<std::string>(), levels[i].definition.level_id);
-    EXPECT_EQ(series["points"][i][0].get<double>(), levels[i].definition.target_knee_stiffness_Nm_per_rad) << what;
+    EXPECT_EQ(series["points"][i][0].get<double>(), levels[i].definition.target_stiffness_Nm_per_rad) << what;
     expect_same(y_of(series["points"][i]), value(levels[i]), what);
   }
 }
@@ -200,19 +200,19 @@ void expect_joint_stiffness_points(const RenderedReport& r) {
   const json& plot = r.data["plots"]["plot-joint-stiffness"];
   std::vector<LevelRecord> levels = target_levels(store);
   expect_over_targets(series_with_key(plot, "hip_SRS"), levels,
-                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_srs.hip_Nm_per_rad); });
+                      [](const LevelRecord& l) { return level_value(l, l.result.hip_stiffness_srs); });
   expect_over_targets(series_with_key(plot, "knee_SRS"), levels,
-                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_srs.knee_Nm_per_rad); });
+                      [](const LevelRecord& l) { return level_value(l, l.result.knee_stiffness_srs); });
   expect_over_targets(series_with_key(plot, "ankle_SRS"), levels,
-                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_srs.ankle_Nm_per_rad); });
+                      [](const LevelRecord& l) { return level_value(l, l.result.ankle_stiffness_srs); });
   expect_over_targets(series_with_key(plot, "hip_Hill"), levels,
-                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_hill.hip_Nm_per_rad); });
+                      [](const LevelRecord& l) { return level_value(l, l.result.hip_stiffness_hill); });
   expect_over_targets(series_with_key(plot, "knee_Hill"), levels,
-                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_hill.knee_Nm_per_rad); });
+                      [](const LevelRecord& l) { return level_value(l, l.result.knee_stiffness_hill); });
   expect_over_targets(series_with_key(plot, "ankle_Hill"), levels,
-                      [](const LevelRecord& l) { return level_value(l, l.result.achieved_hill.ankle_Nm_per_rad); });
+                      [](const LevelRecord& l) { return level_value(l, l.result.ankle_stiffness_hill); });
   expect_over_targets(series_with_key(plot, "target"), levels,
-                      [](const LevelRecord& l) { return l.definition.target_knee_stiffness_Nm_per_rad; });
+                      [](const LevelRecord& l) { return l.definition.target_stiffness_Nm_per_rad; });
   expect_svg_draws_the_data(r, "plot-joint-stiffness");
 }
 

@@ -67,7 +67,7 @@ const results::LevelDefinition& level_of(const results::StudyDefinition& study, 
 }
 
 double knee_stiffness_of(const results::LevelDefinition& level) {
-  return level.is_base ? kBaseKneeStiffness_Nm_per_rad : level.target_knee_stiffness_Nm_per_rad;
+  return level.is_base ? kBaseKneeStiffness_Nm_per_rad : level.target_stiffness_Nm_per_rad;
 }
 
 // Knee-crossing muscles take up the co-activation; the rest hold the posture alone.
@@ -85,8 +85,12 @@ results::LevelResult level_result(const results::LevelDefinition& level, const m
   r.ok = true;
   r.opt_status = "Solve_Succeeded";
   r.iterations = 20 + static_cast<std::int64_t>(knee / 50.0);
-  r.achieved_srs = {40.0 + 0.35 * knee, knee, 120.0 + 0.5 * knee};
-  r.achieved_hill = {0.15 * r.achieved_srs.hip_Nm_per_rad, 0.15 * knee, 0.15 * r.achieved_srs.ankle_Nm_per_rad};
+  r.hip_stiffness_srs = 40.0 + 0.35 * knee;
+  r.knee_stiffness_srs = knee;
+  r.ankle_stiffness_srs = 120.0 + 0.5 * knee;
+  r.hip_stiffness_hill = 0.15 * r.hip_stiffness_srs;
+  r.knee_stiffness_hill = 0.15 * knee;
+  r.ankle_stiffness_hill = 0.15 * r.ankle_stiffness_srs;
   for (std::size_t m = 0; m < model.muscles.size(); ++m) {
     double resting = 0.01 + 0.004 * static_cast<double>((m * 37) % 11);
     double a = std::min(1.0, resting + coactivation_gain(model.muscles[m].name) * knee / 1000.0);

@@ -317,7 +317,7 @@ TEST(SimulateCommand, WritesTheSweepsOutcomeAndTheTrajectoryAsJson) {
   // The same numbers as the sweep's task.
   results::TaskRecord task = read(s.store).task(std::stoll(j["task_id"].get<std::string>()));
   EXPECT_EQ(task.definition.config_id, "srs-k300");
-  EXPECT_EQ(j["task"]["time_to_fall_s"].get<double>(), task.result.time_to_fall_s);
+  EXPECT_EQ(j["task"]["time_to_fall"].get<double>(), task.result.time_to_fall_s);
   const nlohmann::json& trajectory = j["task"]["trajectory"];
   std::size_t samples = trajectory["samples"].get<std::size_t>();
   EXPECT_EQ(samples, read(s.store).trajectory(task.definition.task_id).samples);
@@ -340,7 +340,7 @@ TEST(SimulateCommand, AFailedTaskHasNullOutcomes) {
   nlohmann::json task = nlohmann::json::parse(read_text(out))["task"];
   EXPECT_FALSE(task["ok"].get<bool>());
   EXPECT_FALSE(task["error"].get<std::string>().empty());
-  for (const char* key : {"time_to_fall_s", "fell", "stability_index"}) EXPECT_TRUE(task[key].is_null()) << key << ": " << task[key];
+  for (const char* key : {"time_to_fall", "fell", "stability_index", "com_excursion_max_m"}) EXPECT_TRUE(task[key].is_null()) << key << ": " << task[key];
   EXPECT_TRUE(task["integrator_steps"].is_number());
 }
 

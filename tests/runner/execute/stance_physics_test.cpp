@@ -62,6 +62,7 @@ void expect_identical(const TaskOutcome& a, const TaskOutcome& b) {
   EXPECT_EQ(std::memcmp(&a.time_to_fall_s, &b.time_to_fall_s, sizeof(double)), 0) << a.time_to_fall_s << " vs " << b.time_to_fall_s;
   EXPECT_EQ(a.fell, b.fell);
   EXPECT_EQ(std::memcmp(&a.stability_index, &b.stability_index, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&a.com_excursion_max_m, &b.com_excursion_max_m, sizeof(double)), 0);
   EXPECT_EQ(a.integrator_steps, b.integrator_steps);
   const simulate::Trajectory &p = a.trajectory, &q = b.trajectory;
   EXPECT_EQ(p.samples, q.samples);
@@ -139,6 +140,42 @@ TEST(StancePhysics, WithoutADisplacementTheModelStandsToTheEnd) {
     EXPECT_LT(drift, 1e-3) << config;
     std::cout << config << " at 0 m: T = " << out.time_to_fall_s << " s, COM x moved at most " << drift << " m, "
               << out.integrator_steps << " steps\n";
+  }
+}
+
+// The peak horizontal COM excursion from the BOS centroid: near zero standing
+// still, larger for a larger displacement, and at least what the recorded
+// samples show (the tracker sees every integrator step, the samples a subset).
+// Past a fall the peak is the distance to the BOS edge the COM crossed, so
+// displacements that both fall need not order their peaks: 0 and 0.1 m are compared.
+TEST(StancePhysics, ComExcursionGrowsWithTheDisplacementAndBoundsTheSamples) {
+  const Quick& q = quick();
+  ASSERT_TRUE(q.base.ok) << q.base.error;
+  for (const char* config : {"hill-base", "srs-base"}) {
+    std::vector<double> peaks;
+    for (double d : {0.0, 0.1}) {
+      const TaskOutcome out = q.setup.physics->simulate(q.config(config), q.base, d, kNotCancelled);
+      ASSERT_TRUE(out.ok) << config << ": " << out.error;
+      const simulate::Trajectory& t = out.trajectory;
+      const std::size_t vertices = q.setup.physics->layout().max_bos_vertices;
+      double sampled = 0.0;
+      for (std::size_t i = 0; i < t.samples; ++i) {
+        std::vector<simulate::Point2> hull;
+        for (int v = 0; v < t.bos_vertices[i]; ++v) hull.push_back({t.bos_m[(i * vertices + v) * 2], t.bos_m[(i * vertices + v) * 2 + 1]});
+        const simulate::Point2 c = simulate::hull_centroid(hull);
+        sampled = std::max(sampled, std::hypot(t.com_m[3 * i] - c[0], t.com_m[3 * i + 2] - c[1]));
+      }
+      // The same formula on the same states: equal up to rounding (1e-12 m), never below the samples.
+      EXPECT_GE(out.com_excursion_max_m, sampled - 1e-12) << config << " D = " << d;
+      EXPECT_GT(out.com_excursion_max_m, 0.0) << config << " D = " << d;
+      peaks.push_back(out.com_excursion_max_m);
+      std::cout << config << " D = " << d << " m: com_excursion_max_m = " << out.com_excursion_max_m << " (samples " << sampled << ")\n";
+    }
+    // Standing still the COM stays within a millimetre of the centroid (as its drift above).
+    EXPECT_LT(peaks[0], 1e-3) << config;
+    // At 0.1 m the quick example falls: the COM has reached the BOS edge, centimetres from its centroid.
+    EXPECT_GT(peaks[1], 0.01) << config;
+    EXPECT_LT(peaks[0], peaks[1]) << config;
   }
 }
 

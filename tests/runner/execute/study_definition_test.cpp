@@ -75,9 +75,9 @@ TEST(StudyDefinition, CarriesThePlanAndTheProvenance) {
   ASSERT_EQ(study.levels.size(), 3u);
   EXPECT_EQ(study.levels[0].level_id, "base");
   EXPECT_TRUE(study.levels[0].is_base);
-  EXPECT_TRUE(std::isnan(study.levels[0].target_knee_stiffness_Nm_per_rad));
+  EXPECT_TRUE(std::isnan(study.levels[0].target_stiffness_Nm_per_rad));
   EXPECT_EQ(study.levels[2].level_id, "k600");
-  EXPECT_EQ(study.levels[2].target_knee_stiffness_Nm_per_rad, 600.0);
+  EXPECT_EQ(study.levels[2].target_stiffness_Nm_per_rad, 600.0);
   ASSERT_EQ(study.configs.size(), 6u);
   EXPECT_EQ(study.configs[4].config_id, "srs-k300");
   EXPECT_EQ(study.configs[4].muscle_model, "srs");
@@ -125,8 +125,8 @@ TEST(LevelResult, KeepsEveryFieldOfTheOutcome) {
   EXPECT_TRUE(r.ok);
   EXPECT_EQ(r.opt_status, "Solve_Succeeded");
   EXPECT_EQ(r.iterations, 42);
-  EXPECT_EQ(r.achieved_srs.knee_Nm_per_rad, 302);
-  EXPECT_EQ(r.achieved_hill.ankle_Nm_per_rad, 23);
+  EXPECT_EQ(r.knee_stiffness_srs, 302);
+  EXPECT_EQ(r.ankle_stiffness_hill, 23);
   EXPECT_EQ(r.activations, solved_level().activations);
   EXPECT_EQ(r.wall_time_s, 1.5);
   // Tendon forces not given are unknown, one NaN per muscle, as the store reads them back.

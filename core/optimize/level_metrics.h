@@ -1,0 +1,52 @@
+#pragma once
+// What one co-activation level's static optimisation gives, declared once: the
+// store's levels columns, the JSON of `simulate` and the layout document come
+// from level_metric_descriptors(). Achieved stiffness is the flexion stiffness
+// averaged over both legs (method.md 4).
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "core/common/metric_descriptor.h"
+
+namespace stancesweep::optimize {
+
+struct LevelMetrics {
+  static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  double hip_stiffness_srs = kUnknown, knee_stiffness_srs = kUnknown, ankle_stiffness_srs = kUnknown;     // Nm/rad, SRS estimate
+  double hip_stiffness_hill = kUnknown, knee_stiffness_hill = kUnknown, ankle_stiffness_hill = kUnknown;  // Nm/rad, Hill stiffness
+  double max_activation = kUnknown;
+  std::int64_t iterations = 0;
+  double objective = kUnknown;
+  double max_constraint_violation = kUnknown;
+  double kkt_residual = kUnknown;  // one-sided at bounds and tendon kinks (docs/optimisation.md)
+  bool converged = false;          // a verified local optimum
+  std::int64_t muscles_at_bounds = 0;  // free muscles at an activation bound
+};
+
+using LevelMetricDescriptor = metrics::Descriptor<LevelMetrics>;
+
+inline std::span<const LevelMetricDescriptor> level_metric_descriptors() {
+  using L = LevelMetrics;
+  static const std::array<LevelMetricDescriptor, 13> table{{
+      {"achieved_hip_stiffness", "Nm/rad", "achieved hip flexion stiffness, SRS estimate (method.md 4)", &L::hip_stiffness_srs},
+      {"achieved_knee_stiffness", "Nm/rad", "achieved knee flexion stiffness, SRS estimate", &L::knee_stiffness_srs},
+      {"achieved_ankle_stiffness", "Nm/rad", "achieved ankle flexion stiffness, SRS estimate", &L::ankle_stiffness_srs},
+      {"achieved_hip_stiffness_hill", "Nm/rad", "achieved hip flexion stiffness with Hill muscle stiffness", &L::hip_stiffness_hill},
+      {"achieved_knee_stiffness_hill", "Nm/rad", "achieved knee flexion stiffness with Hill muscle stiffness", &L::knee_stiffness_hill},
+      {"achieved_ankle_stiffness_hill", "Nm/rad", "achieved ankle flexion stiffness with Hill muscle stiffness", &L::ankle_stiffness_hill},
+      {"max_activation", "", "largest activation of the solution", &L::max_activation},
+      {"iterations", "", "optimiser iterations", &L::iterations},
+      {"objective", "", "final objective, sum of a_i^p", &L::objective},
+      {"max_constraint_violation", "", "largest constraint violation at the solution (Nm or Nm/rad)", &L::max_constraint_violation},
+      {"kkt_residual", "", "KKT residual of the solution, one-sided at bounds and tendon kinks (docs/optimisation.md)",
+       &L::kkt_residual, true},
+      {"converged", "", "1 when the solution is a verified local optimum (KKT residual and constraints within tolerance)",
+       &L::converged, true},
+      {"muscles_at_bounds", "", "free muscles at their lower or upper activation bound", &L::muscles_at_bounds, true},
+  }};
+  return table;
+}
+
+}  // namespace stancesweep::optimize
