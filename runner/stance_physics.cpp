@@ -88,7 +88,17 @@ simulate::StanceModelSettings stance_settings(const spec::SweepSpec& spec, const
   s.muscles.activation_dynamics = spec.muscles.activation_dynamics;
   s.perturbation_duration_s = spec.perturbation.duration_s;
   s.posture = posture;
+  // Locked: those no muscle spans, the model's own and the study's
+  // ([model] locked_coordinates), in index order.
   s.locked_coordinates = model::coordinates_no_muscle_spans(model);
+  for (std::size_t c = 0; c < model.coordinates.size(); ++c) {
+    const std::string& name = model.coordinates[c].name;
+    const auto& study = spec.model.locked_coordinates;
+    if (model.coordinates[c].locked || std::find(study.begin(), study.end(), name) != study.end())
+      s.locked_coordinates.push_back(int(c));
+  }
+  std::sort(s.locked_coordinates.begin(), s.locked_coordinates.end());
+  s.locked_coordinates.erase(std::unique(s.locked_coordinates.begin(), s.locked_coordinates.end()), s.locked_coordinates.end());
   return s;
 }
 
@@ -156,23 +166,17 @@ StancePhysics::StancePhysics(const spec::SweepSpec& spec, const std::vector<spec
       duration_s_(spec.perturbation.duration_s),
       keep_trajectories_(spec.output.trajectories),
       integration_(integration_settings_of(spec)) {
-  if (spec.model.optimise_posture)
-    throw InputError({spec.source_file, 0, "model.optimise_posture"},
-                     "the posture optimisation of method.md 2.2 is not available yet; set it to false (the standing "
-                     "equilibrium of model.solve_equilibrium places the model)");
   const model::Model model = model::read_osim_file(spec.model.resolved_file);
   spec::check_spec_against_model(spec, model);
   const std::vector<double> nominal = rig::initial_posture(model, spec.model.posture, spec.model.posture_overrides);
 
-  for (spec::MuscleModel m : muscle_models)
-    models_[index_of(m)] = std::make_unique<simulate::StanceModel>(model, stance_settings(spec, model, m, nominal));
-  if (!models_[0] && !models_[1])  // a plan without configurations still has a layout
-    models_[0] = std::make_unique<simulate::StanceModel>(model, stance_settings(spec, model, spec::MuscleModel::Hill, nominal));
-  reference_ = models_[0] ? models_[0].get() : models_[1].get();
+  build_models(spec, model, muscle_models, nominal, {});
 
-  if (spec.model.solve_equilibrium) {
+  // The optimised posture is always a standing equilibrium with the COM over the
+  // BOS centroid (method.md 2.2), whatever solve_equilibrium and com_over_bos say.
+  if (spec.model.solve_equilibrium || spec.model.optimise_posture) {
     optimize::EquilibriumOptions options;
-    if (spec.model.com_over_bos == "ankle") {
+    if (spec.model.com_over_bos == "ankle" || spec.model.optimise_posture) {
       // Lean at the ankles until the COM is over the BOS centroid; the subtalar
       // joints below them keep the feet flat (docs/optimisation.md).
       const model::Model& stance = reference_->system().model();
@@ -180,7 +184,23 @@ StancePhysics::StancePhysics(const spec::SweepSpec& spec, const std::vector<spec
       options.lean_coordinates = coordinates_named(stance, reference_->settings().anatomy.ankle_flexion, "ankle flexion");
       options.foot_roll_coordinates = optimize::foot_roll_coordinates(stance, options.lean_coordinates);
     }
-    equilibrium_ = optimize::solve_standing_equilibrium(*reference_, nominal, options);
+    if (spec.model.optimise_posture) {
+      // method.md 2.2: hip angles chosen to minimise the joint torques; the knee as given.
+      const model::Model& stance = reference_->system().model();
+      const rig::Anatomy& anatomy = reference_->settings().anatomy;
+      optimize::PostureOptions posture;
+      posture.equilibrium = options;
+      // Hip flexion only: with adduction and rotation free too, their torques are
+      // nearly flat and the optimum drifts to 53 deg of hip rotation, where no
+      // activation set holds the model (docs/optimisation.md).
+      posture.groups.push_back(coordinates_named(stance, anatomy.hip_flexion, "hip flexion"));
+      posture_optimisation_ = optimize::optimise_posture(*reference_, nominal, posture);
+      if (!posture_optimisation_->converged)
+        throw InputError({spec.source_file, 0, "model.optimise_posture"}, posture_optimisation_->message);
+      equilibrium_ = posture_optimisation_->equilibrium;
+    } else {
+      equilibrium_ = optimize::solve_standing_equilibrium(*reference_, nominal, options);
+    }
     if (!equilibrium_.converged)
       throw InputError({spec.source_file, 0, "model.posture"},
                        fmt::format("the model cannot stand on the platform in this posture: {}", equilibrium_.message));
@@ -195,15 +215,46 @@ StancePhysics::StancePhysics(const spec::SweepSpec& spec, const std::vector<spec
   joint_coordinates_ = {coordinates_named(stance, anatomy.hip_flexion, "hip flexion"),
                         coordinates_named(stance, anatomy.knee_coordinates, "knee"),
                         coordinates_named(stance, anatomy.ankle_flexion, "ankle flexion")};
-  level_settings_ = level_settings(spec);
   posture_ = optimize::stance_posture(*reference_, equilibrium_.q);
+  level_settings_ = level_settings(spec);
+  // Locked coordinates are held where the standing posture put them (the lean
+  // moves the subtalar joints); joint actuators and reserves need their torque
+  // in the simulation. Rebuilt only when either applies, so the models of a study
+  // without them are the ones the equilibrium was solved on.
+  const std::vector<int> actuated = optimize::joint_actuator_coordinates(posture_, level_settings_.optimisation);
+  bool moved = false;
+  for (int c : reference_->settings().locked_coordinates) moved = moved || equilibrium_.q[c] != nominal[c];
+  if (moved || !actuated.empty()) {
+    build_models(spec, model, muscle_models, nominal, {equilibrium_.q, actuated});
+    posture_ = optimize::stance_posture(*reference_, equilibrium_.q);
+  }
   layout_ = layout_for(spec.perturbation.duration_s);
+}
+
+void StancePhysics::build_models(const spec::SweepSpec& spec, const model::Model& model,
+                                 const std::vector<spec::MuscleModel>& muscle_models, const std::vector<double>& nominal,
+                                 const HeldCoordinates& held) {
+  auto settings = [&](spec::MuscleModel m) {
+    simulate::StanceModelSettings s = stance_settings(spec, model, m, nominal);
+    s.locked_q = held.locked_q;
+    s.actuated_coordinates = held.actuated;
+    return s;
+  };
+  models_ = {};
+  for (spec::MuscleModel m : muscle_models) models_[index_of(m)] = std::make_unique<simulate::StanceModel>(model, settings(m));
+  if (!models_[0] && !models_[1])  // a plan without configurations still has a layout
+    models_[0] = std::make_unique<simulate::StanceModel>(model, settings(spec::MuscleModel::Hill));
+  reference_ = models_[0] ? models_[0].get() : models_[1].get();
 }
 
 LevelSettings StancePhysics::level_settings(const spec::SweepSpec& level_spec) const {
   const model::Model& stance = reference_->system().model();
   const rig::Anatomy& anatomy = reference_->settings().anatomy;
-  return {optimisation_settings_of(level_spec),
+  optimize::OptimisationSettings optimisation = optimisation_settings_of(level_spec);
+  optimisation.actuated_coordinates = coordinates_named(stance, level_spec.coactivation.actuated_coordinates, "actuated");
+  for (const auto& [name, penalty] : level_spec.coactivation.reserves)
+    optimisation.reserve_penalties[coordinates_named(stance, {name}, "reserve").front()] = penalty;
+  return {optimisation,
           coordinates_named(stance, target_joint_coordinates(anatomy, level_spec.coactivation.target_joint), "target joint")};
 }
 
@@ -293,16 +344,25 @@ simulate::InitialConditions StancePhysics::initial_conditions(spec::MuscleModel 
     if (!(activations[i] >= 0.0 && activations[i] <= 1.0))
       throw std::invalid_argument(fmt::format("activation {} of muscle {} is not in [0, 1]", activations[i],
                                               m.system().model().muscles[i].name));
-  if (muscle_model == spec::MuscleModel::Hill || muscles_.tendon == spec::TendonMode::Compliant)
+  // The joint actuators hold what the muscles and the other forces leave at the posture.
+  std::vector<double> torques;
+  for (const optimize::JointTorque& t : optimize::joint_actuator_torques(m.system().model(), posture_, m.settings().actuated_coordinates,
+                                                                         activations, level_settings_.optimisation))
+    torques.push_back(t.torque_Nm);
+  if (muscle_model == spec::MuscleModel::Hill || muscles_.tendon == spec::TendonMode::Compliant) {
     // Hill: fibre-tendon equilibrium (compliant) or nothing to set (rigid). SRS:
     // springs carrying the compliant Hill force, the optimiser's default tendon mode.
-    return simulate::initial_conditions(m, equilibrium_.q, activations, muscles_.srs_gamma, muscles_.srs_dissipation);
+    simulate::InitialConditions ic =
+        simulate::initial_conditions(m, equilibrium_.q, activations, muscles_.srs_gamma, muscles_.srs_dissipation);
+    ic.joint_torques = std::move(torques);
+    return ic;
+  }
   // SRS with a rigid-tendon optimisation: simulate::initial_conditions takes the
   // compliant Hill force; the optimiser (and the rigid Hill model) used the rigid
   // one. Springs carry the latter, so both muscle models start with the forces
   // of the level (method.md 5: the same activation set and the same forces).
   const multibody::ModelSystem& ms = m.system();
-  simulate::InitialConditions ic{equilibrium_.q, activations, {}, {}};
+  simulate::InitialConditions ic{equilibrium_.q, activations, {}, {}, std::move(torques)};
   SimTK::State s = ms.default_state();
   for (std::size_t c = 0; c < equilibrium_.q.size(); ++c) ms.set_q(s, int(c), equilibrium_.q[c]);
   ms.system().realize(s, SimTK::Stage::Position);

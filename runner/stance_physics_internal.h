@@ -12,9 +12,11 @@
 // configuration its perturbation duration (a State input: no new model).
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/common/simbody.h"
+#include "core/optimize/posture_optimisation.h"
 #include "core/optimize/standing_equilibrium.h"
 #include "core/optimize/static_optimization.h"
 #include "core/simulate/perturbation.h"
@@ -58,6 +60,8 @@ class StancePhysics final : public Physics {
   // The solved standing equilibrium (converged = true and q = the posture when
   // [model] solve_equilibrium is false).
   const optimize::StandingEquilibrium& equilibrium() const { return equilibrium_; }
+  // The posture optimisation ([model] optimise_posture = true); nullopt otherwise.
+  const std::optional<optimize::PostureOptimisation>& posture_optimisation() const { return posture_optimisation_; }
   // Model coordinates (rad or m) of the optimisation and of every initial state.
   const std::vector<double>& posture_q() const { return equilibrium_.q; }
   const optimize::StaticPosture& static_posture() const { return posture_; }
@@ -79,6 +83,14 @@ class StancePhysics final : public Physics {
 
  private:
   const simulate::StanceModel& required_model(spec::MuscleModel muscle_model) const;
+  // What the stance models hold besides the muscles: locked coordinates at
+  // locked_q (empty: the nominal posture), joint actuators at `actuated`.
+  struct HeldCoordinates {
+    std::vector<double> locked_q;
+    std::vector<int> actuated;
+  };
+  void build_models(const spec::SweepSpec& spec, const model::Model& model, const std::vector<spec::MuscleModel>& muscle_models,
+                    const std::vector<double>& nominal, const HeldCoordinates& held);
 
   spec::MusclesSection muscles_;
   double duration_s_ = 0.0;  // the variant's perturbation duration
@@ -86,6 +98,7 @@ class StancePhysics final : public Physics {
   std::array<std::unique_ptr<simulate::StanceModel>, 2> models_;  // indexed by spec::MuscleModel
   const simulate::StanceModel* reference_ = nullptr;
   optimize::StandingEquilibrium equilibrium_;
+  std::optional<optimize::PostureOptimisation> posture_optimisation_;
   optimize::StaticPosture posture_;
   LevelSettings level_settings_;                    // the variant's own
   std::array<std::vector<int>, 3> joint_coordinates_;  // hip, knee, ankle flexion: the reported stiffness

@@ -49,8 +49,9 @@ std::vector<Leg> legs_of(const model::Model& m, const EquilibriumOptions& option
     const model::Coordinate& coordinate = m.coordinates[c];
     if (coordinate.motion != model::MotionType::Rotational)
       throw InputError({m.source_file, 0, coordinate.name}, "the lean at the ankles turns rotational coordinates only");
-    if (coordinate.locked)
-      throw InputError({m.source_file, 0, coordinate.name}, "the lean at the ankles changes this coordinate, which is locked");
+    // A locked coordinate may move too: the lean solves the posture, and the
+    // stance model locks its coordinates at their values in the solved posture
+    // (StanceModelSettings::locked_q).
     return c;
   };
   std::vector<Leg> legs;
@@ -188,17 +189,18 @@ std::vector<int> foot_roll_coordinates(const model::Model& model, const std::vec
 }
 
 std::vector<double> lean_at_ankles(const simulate::StanceModel& model, const std::vector<double>& q, double lean_rad,
-                                   const EquilibriumOptions& options) {
+                                   const EquilibriumOptions& options, const std::vector<double>* feet_from) {
   const model::Model& m = model.system().model();
   const Root r = root_coordinates(model);
   const std::vector<Leg> legs = legs_of(m, options);
   const std::vector<Transform> before = multibody::body_poses(m, q);
+  const std::vector<Transform> flat = feet_from ? multibody::body_poses(m, *feet_from) : before;
   std::vector<double> out = q;
   out[r.tilt] -= lean_rad;  // tilt turns the pelvis about the ground's z axis: negative is forward
   for (const Leg& leg : legs) {
     // The foot is flat while the direction that was vertical in it stays vertical:
     // its x (pitch) and z (roll) components in ground vanish; its yaw is free.
-    const Vec3 up_F = ~before[leg.foot].R() * Vec3(0, 1, 0);
+    const Vec3 up_F = ~flat[leg.foot].R() * Vec3(0, 1, 0);
     const int n = leg.roll >= 0 ? 2 : 1;
     const int unknown[2] = {leg.lean, leg.roll};
     auto tipped = [&](const std::vector<double>& x) {

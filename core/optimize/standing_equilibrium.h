@@ -69,8 +69,10 @@ StandingEquilibrium solve_standing_equilibrium(const simulate::StanceModel& mode
 // tilt - lean_rad, each leg's lean and foot roll coordinates solved so that its
 // foot keeps its pitch and roll, the root shifted so that the feet's mean
 // position stays. Only options.lean_coordinates and foot_roll_coordinates are used.
+// With `feet_from`, each foot takes the pitch and roll it has in that posture
+// instead (for a posture whose other joint angles were changed).
 std::vector<double> lean_at_ankles(const simulate::StanceModel& model, const std::vector<double>& q, double lean_rad,
-                                   const EquilibriumOptions& options);
+                                   const EquilibriumOptions& options, const std::vector<double>* feet_from = nullptr);
 
 // For each coordinate in `lean_coordinates` (an ankle), the single coordinate of
 // the joint that moves the next body down the leg (gait2354: subtalar_angle_r/l

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/common/input_error.h"
 #include "core/stiffness/path_stiffness.h"
@@ -32,17 +33,6 @@ State posed_state(const multibody::ModelSystem& ms, const std::vector<double>& q
   for (std::size_t c = 0; c < q.size(); ++c) ms.set_q(s, int(c), q[c]);
   ms.system().realize(s, Stage::Velocity);
   return s;
-}
-
-// Unlocked coordinates of joints that do not hang from ground.
-std::vector<int> balanced_coordinates(const model::Model& m) {
-  std::vector<int> out;
-  for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
-    const model::Coordinate& coord = m.coordinates[c];
-    if (coord.locked || m.joints.at(coord.joint).parent_body == 0) continue;
-    out.push_back(int(c));
-  }
-  return out;
 }
 
 std::vector<double> default_q(const model::Model& m) {
@@ -100,14 +90,18 @@ StaticProblem base_problem(const model::Model& model, const StaticPosture& postu
 void add_equilibrium_rows(const model::Model& model, const StaticPosture& posture, const OptimisationSettings& s,
                           StaticProblem& p) {
   for (std::size_t r = 0; r < posture.equilibrium_coordinates.size(); ++r) {
+    const int c = posture.equilibrium_coordinates[r];
+    if (std::find(s.actuated_coordinates.begin(), s.actuated_coordinates.end(), c) != s.actuated_coordinates.end()) continue;
     ProblemRow row;
-    row.name = "equilibrium " + model.coordinates[posture.equilibrium_coordinates[r]].name;
+    row.name = "equilibrium " + model.coordinates[c].name;
     row.force_coefficients = posture.moment_arm_m[r];
     for (std::size_t i = 0; i < model.muscles.size(); ++i)
       if (!model.muscles[i].applies_force) row.force_coefficients[i] = 0.0;
     row.constant = posture.other_forces[r];
     row.target = 0.0;
-    row.reserve = s.reserve_actuators;
+    const auto own = s.reserve_penalties.find(c);
+    row.reserve = s.reserve_actuators || own != s.reserve_penalties.end();
+    if (own != s.reserve_penalties.end()) row.reserve_penalty = own->second;
     p.rows.push_back(std::move(row));
   }
 }
@@ -265,6 +259,7 @@ LevelSolution run(const model::Model& model, const StaticPosture& posture, Stati
   for (std::size_t i = 0; i < p.muscles.size(); ++i)
     if (p.muscles[i].free) out.max_activation = std::max(out.max_activation, out.activations[i]);
   out.stiffness = achieved(model, posture, out.activations, s);
+  out.joint_torques = joint_actuator_torques(model, posture, joint_actuator_coordinates(posture, s), out.activations, s);
   return out;
 }
 
@@ -302,7 +297,17 @@ StaticPosture static_posture(const multibody::ModelSystem& ms, const std::vector
   return out;
 }
 
-StaticPosture stance_posture(const simulate::StanceModel& model, const std::vector<double>& q) {
+std::vector<int> balanced_coordinates(const model::Model& m) {
+  std::vector<int> out;
+  for (std::size_t c = 0; c < m.coordinates.size(); ++c) {
+    const model::Coordinate& coord = m.coordinates[c];
+    if (coord.locked || m.joints.at(coord.joint).parent_body == 0) continue;
+    out.push_back(int(c));
+  }
+  return out;
+}
+
+Vector non_muscle_forces(const simulate::StanceModel& model, const std::vector<double>& q) {
   const multibody::ModelSystem& ms = model.system();
   State s = posed_state(ms, q);
   // Every force element but the muscles, at rest (zero speeds: no damping or friction).
@@ -316,12 +321,54 @@ StaticPosture stance_posture(const simulate::StanceModel& model, const std::vect
   Vector generalized;
   ms.matter().multiplyBySystemJacobianTranspose(s, body, generalized);
   generalized += mobility;
+  return generalized;
+}
+
+StaticPosture stance_posture(const simulate::StanceModel& model, const std::vector<double>& q) {
+  const multibody::ModelSystem& ms = model.system();
+  const Vector generalized = non_muscle_forces(model, q);
   const model::Model& m = ms.model();
   const rig::Anatomy& a = model.settings().anatomy;
   std::vector<int> stiff;
   for (const auto* names : {&a.hip_flexion, &a.knee_coordinates, &a.ankle_flexion})
     for (const std::string& n : *names) stiff.push_back(coordinate_named(m, n));
   return static_posture(ms, model.muscles().paths(), q, balanced_coordinates(m), generalized, stiff);
+}
+
+std::vector<int> joint_actuator_coordinates(const StaticPosture& posture, const OptimisationSettings& s) {
+  std::vector<int> out = s.actuated_coordinates;
+  for (const auto& [c, penalty] : s.reserve_penalties) out.push_back(c);
+  if (s.reserve_actuators)
+    for (int c : posture.equilibrium_coordinates)
+      if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+  return out;
+}
+
+std::vector<JointTorque> joint_actuator_torques(const model::Model& model, const StaticPosture& posture,
+                                                const std::vector<int>& coordinates, const std::vector<double>& a,
+                                                const OptimisationSettings& s) {
+  if (coordinates.empty()) return {};
+  std::vector<double> force(model.muscles.size(), 0.0);
+  for (std::size_t i = 0; i < model.muscles.size(); ++i) {
+    if (!model.muscles[i].applies_force) continue;
+    const stiffness::QuasiStaticMuscle q =
+        stiffness::quasi_static_muscle(model.muscles[i].thelen, a.at(i), posture.path_length_m.at(i), s.tendon, s.srs_gamma);
+    if (!q.equilibrium.converged())
+      throw std::runtime_error(fmt::format("muscle {}: no fibre-tendon equilibrium at the posture", model.muscles[i].name));
+    force[i] = q.tendon_force_N.value;
+  }
+  std::vector<JointTorque> out;
+  for (int c : coordinates) {
+    const auto row = std::find(posture.equilibrium_coordinates.begin(), posture.equilibrium_coordinates.end(), c);
+    if (row == posture.equilibrium_coordinates.end())
+      throw std::invalid_argument(fmt::format("coordinate {} is not balanced at the posture: no joint actuator can hold it",
+                                              model.coordinates.at(c).name));
+    const std::size_t r = std::size_t(row - posture.equilibrium_coordinates.begin());
+    double total = posture.other_forces[r];
+    for (std::size_t i = 0; i < force.size(); ++i) total += posture.moment_arm_m[r][i] * force[i];
+    out.push_back({c, model.coordinates[c].name, -total});
+  }
+  return out;
 }
 
 double achieved_stiffness(const model::Model& model, const StaticPosture& posture, int row,

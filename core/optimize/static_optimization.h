@@ -10,6 +10,7 @@
 // level costs milliseconds. Muscle forces are the quasi-static Hill forces with
 // the configured tendon (compliant by default: the forces the simulation starts
 // with, so the initial state is an equilibrium; rigid: method.md's choice).
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,14 @@ StaticPosture static_posture(const multibody::ModelSystem& system, const std::ve
 // ankle flexion coordinates of both legs.
 StaticPosture stance_posture(const simulate::StanceModel& model, const std::vector<double>& q);
 
+// Unlocked coordinates of joints that do not hang from ground: those a static
+// equilibrium balances.
+std::vector<int> balanced_coordinates(const model::Model& model);
+
+// The generalized forces (indexed by u) of every force element of the stance
+// model but the muscles, at rest at q: what muscles or actuators must balance.
+SimTK::Vector non_muscle_forces(const simulate::StanceModel& model, const std::vector<double>& q);
+
 struct OptimisationSettings {
   stiffness::TendonMode tendon = stiffness::TendonMode::Compliant;
   stiffness::MuscleStiffness estimate = stiffness::MuscleStiffness::Srs;  // of the stiffness target
@@ -58,6 +67,12 @@ struct OptimisationSettings {
   std::optional<double> min_activation;  // unset: each muscle's minimum_activation
   bool reserve_actuators = false;
   double reserve_penalty = 1e3;
+  // Balanced coordinates the muscles do not hold: an ideal joint actuator does
+  // (its torque is what the muscles and the other forces leave; their rows are
+  // not in the program).
+  std::vector<int> actuated_coordinates;
+  // A reserve actuator on each of these coordinates with its own penalty (per (N m)^2).
+  std::map<int, double> reserve_penalties;
   SolverOptions solver;
 };
 
@@ -92,6 +107,13 @@ struct ConstraintDiagnostics {
   double price = 0.0;
 };
 
+// The torque an ideal joint actuator applies at one coordinate.
+struct JointTorque {
+  int coordinate = -1;
+  std::string name;
+  double torque_Nm = 0.0;
+};
+
 struct LevelSolution {
   bool ok = false;            // converged, every row met (to the tolerance), no muscle failure
   std::string status;         // "solved", or Ipopt's status; "infeasible target" and the nearest value when not met
@@ -116,11 +138,27 @@ struct LevelSolution {
   std::optional<double> nearest_achievable_Nm_per_rad;  // when the target is infeasible
   bool reserves_used = false;
   double max_reserve_Nm = 0.0;
+  // The torque of each joint actuator (OptimisationSettings::actuated_coordinates)
+  // and each coordinate's reserve (reserve_penalties), in that order: what the
+  // muscles at the solution and the other forces leave (joint_actuator_torques).
+  std::vector<JointTorque> joint_torques;
   double wall_time_s = 0.0;
 };
 
 LevelSolution optimise_level(const model::Model& model, const StaticPosture& posture,
                              const std::optional<StiffnessTarget>& target, const OptimisationSettings& settings);
+
+// The coordinates of the settings' joint actuators, then those of its reserves
+// (with reserve_actuators, every other balanced coordinate of the posture).
+std::vector<int> joint_actuator_coordinates(const StaticPosture& posture, const OptimisationSettings& settings);
+
+// The generalized force joint actuators must apply at `coordinates` (balanced
+// coordinates of the posture) so that, with the muscles at `activations` (their
+// quasi-static forces with the settings' tendon) and the other forces, each
+// coordinate is in equilibrium: -(sum_i r_i F_i + tau_other).
+std::vector<JointTorque> joint_actuator_torques(const model::Model& model, const StaticPosture& posture,
+                                                const std::vector<int>& coordinates, const std::vector<double>& activations,
+                                                const OptimisationSettings& settings);
 
 // Muscle stiffness (muscles only: what the activations change) at one posture
 // coordinate, with either estimate.

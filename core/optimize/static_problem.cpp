@@ -163,7 +163,7 @@ class Program : public Ipopt::TNLP {
     if (!update(x, new_x)) return false;
     f = p_.activation_weight * objective(p_, activations_, nullptr) + soft_terms(nullptr);
     for (int j : hard_)
-      if (reserve_of_[j] >= 0) f += p_.reserve_penalty * x[reserve_of_[j]] * x[reserve_of_[j]];
+      if (reserve_of_[j] >= 0) f += reserve_penalty_of(p_, std::size_t(j)) * x[reserve_of_[j]] * x[reserve_of_[j]];
     return true;
   }
 
@@ -176,7 +176,7 @@ class Program : public Ipopt::TNLP {
     for (std::size_t k = 0; k < free_.size(); ++k) g[k] = p_.activation_weight * grad[free_[k]] + soft[free_[k]];
     for (int k = int(free_.size()); k < n_; ++k) g[k] = 0.0;
     for (int j : hard_)
-      if (reserve_of_[j] >= 0) g[reserve_of_[j]] = 2.0 * p_.reserve_penalty * x[reserve_of_[j]];
+      if (reserve_of_[j] >= 0) g[reserve_of_[j]] = 2.0 * reserve_penalty_of(p_, std::size_t(j)) * x[reserve_of_[j]];
     return true;
   }
 
@@ -244,7 +244,8 @@ class Program : public Ipopt::TNLP {
         if (p_.rows[j].soft) v += sigma * p_.rows[j].soft_weight * row_curvature(int(j), i);
       values[k] = v;
     }
-    for (int k = int(nf); k < n_; ++k) values[k] = sigma * 2.0 * p_.reserve_penalty;
+    for (int j : hard_)
+      if (reserve_of_[j] >= 0) values[reserve_of_[j]] = sigma * 2.0 * reserve_penalty_of(p_, std::size_t(j));
     return true;
   }
 
@@ -485,8 +486,8 @@ std::optional<Point> active_set_newton(const StaticProblem& p, const std::vector
       }
       for (int r = 0; r < n_reserve; ++r) {
         const int j = reserve_rows[r];
-        K(nm + r, nm + r) = 2.0 * p.reserve_penalty;
-        rhs[nm + r] = -(2.0 * p.reserve_penalty * x[j] + lambda[j]);
+        K(nm + r, nm + r) = 2.0 * reserve_penalty_of(p, std::size_t(j));
+        rhs[nm + r] = -(2.0 * reserve_penalty_of(p, std::size_t(j)) * x[j] + lambda[j]);
         stationarity = std::max(stationarity, std::abs(rhs[nm + r]));
       }
       for (int c = 0; c < n_hard; ++c) {
@@ -602,6 +603,10 @@ ProblemEvaluation evaluate(const StaticProblem& p, const std::vector<double>& a)
     e.row_gradient.push_back(std::move(gradient));
   }
   return e;
+}
+
+double reserve_penalty_of(const StaticProblem& p, std::size_t row) {
+  return p.rows.at(row).reserve_penalty > 0.0 ? p.rows[row].reserve_penalty : p.reserve_penalty;
 }
 
 double objective(const StaticProblem& p, const std::vector<double>& a, std::vector<double>* gradient) {
@@ -743,7 +748,7 @@ KktCheck check_kkt(const StaticProblem& p, const std::vector<double>& a, const s
     if (p.rows[hard[c]].reserve) {
       const Eigen::Index r = Eigen::Index(inside.size() + reserve_equation.size());
       A(r, Eigen::Index(c)) = 1.0;
-      b[r] = -2.0 * p.reserve_penalty * x[hard[c]];
+      b[r] = -2.0 * reserve_penalty_of(p, std::size_t(hard[c])) * x[hard[c]];
       reserve_equation.push_back(int(c));
     }
   const Eigen::Index used = Eigen::Index(inside.size() + reserve_equation.size());
@@ -760,7 +765,7 @@ KktCheck check_kkt(const StaticProblem& p, const std::vector<double>& a, const s
     out.residual = std::max(out.residual, std::abs(lagrangian_slope(p, std::size_t(i), a[i], m, out.multipliers)));
   }
   for (int c : reserve_equation)
-    out.residual = std::max(out.residual, std::abs(2.0 * p.reserve_penalty * x[hard[c]] + out.multipliers[hard[c]]));
+    out.residual = std::max(out.residual, std::abs(2.0 * reserve_penalty_of(p, std::size_t(hard[c])) * x[hard[c]] + out.multipliers[hard[c]]));
   for (std::size_t i = 0; i < n; ++i) {
     if (std::isnan(held_at[i])) continue;
     const EndViolation v = end_violation(p, i, held_at[i], out.multipliers);

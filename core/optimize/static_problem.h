@@ -38,6 +38,7 @@ struct ProblemRow {
   double constant = 0.0;
   double target = 0.0;
   bool reserve = false;  // a reserve actuator x_j may close the row (penalised)
+  double reserve_penalty = 0.0;  // > 0: this reserve's own w; otherwise the problem's
   // In the objective instead of a constraint: + weight * row (weight < 0
   // maximises). Used to find the range a target row can reach.
   bool soft = false;
@@ -52,8 +53,11 @@ struct StaticProblem {
   double srs_gamma = 23.4;
   double exponent = 2.0;          // p
   double activation_weight = 1.0; // of sum a^p in the program's objective (0: soft rows alone)
-  double reserve_penalty = 1e3;   // w, per (N m)^2
+  double reserve_penalty = 1e3;   // w, per (N m)^2, of reserves without their own
 };
+
+// The penalty w of row j's reserve (its own, or the problem's).
+double reserve_penalty_of(const StaticProblem& problem, std::size_t row);
 
 // Every muscle's forces at an activation vector (one value per muscle, fixed
 // muscles included), and the rows with their derivatives.

@@ -109,7 +109,7 @@ InitialConditions initial_conditions(const StanceModel& model, const std::vector
                                      const std::vector<double>& activations, double srs_gamma,
                                      double srs_dissipation_s_per_m) {
   const multibody::ModelSystem& ms = model.system();
-  InitialConditions ic{q, activations, {}, {}};
+  InitialConditions ic{q, activations, {}, {}, {}};
   State s = ms.default_state();
   for (std::size_t c = 0; c < q.size(); ++c) ms.set_q(s, int(c), q[c]);
   ms.system().realize(s, Stage::Position);
@@ -144,6 +144,10 @@ State initial_state(const StanceModel& model, const InitialConditions& ic, doubl
   model.muscles().set_activations(s, ic.activations);
   if (!ic.fiber_lengths_m.empty()) model.muscles().set_fiber_lengths(s, ic.fiber_lengths_m);
   if (!ic.srs_springs.empty()) model.muscles().set_srs_springs(s, ic.srs_springs);
+  if (!ic.joint_torques.empty()) {
+    if (!model.joint_torques()) throw std::invalid_argument("joint torques given for a stance model without joint actuators");
+    model.joint_torques()->set_torques(s, ic.joint_torques);
+  }
   ms.system().realize(s, Stage::Time);
   ms.system().prescribe(s);
   ms.system().realize(s, Stage::Velocity);

@@ -19,6 +19,7 @@ struct InitialConditions {
   std::vector<double> activations;             // per muscle
   std::vector<double> fiber_lengths_m;         // compliant Hill muscles
   std::vector<muscle::SrsSpring> srs_springs;  // SRS muscles
+  std::vector<double> joint_torques;           // the model's joint actuators (StanceModel::joint_torques), held constant; empty: zero
 };
 
 // Hill: fibres in fibre-tendon equilibrium at the posture (zero speed); SRS:

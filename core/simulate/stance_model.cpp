@@ -27,7 +27,7 @@ class FallDetector : public TriggeredEventHandler {
 model::Model with_locks(model::Model model, const StanceModelSettings& settings) {
   for (int c : settings.locked_coordinates) {
     model.coordinates.at(c).locked = true;
-    model.coordinates[c].default_value = settings.posture.at(c);
+    model.coordinates[c].default_value = (settings.locked_q.empty() ? settings.posture : settings.locked_q).at(c);
   }
   return model;
 }
@@ -39,6 +39,11 @@ StanceModel::StanceModel(const model::Model& model, const StanceModelSettings& s
   rig_ = rig::add_stance_rig(*system_, settings_.rig, settings_.anatomy, settings_.perturbation_duration_s,
                              settings_.posture);
   muscles_ = musculature::add_muscles(*system_, settings_.muscles);
+  if (!settings_.actuated_coordinates.empty()) {
+    std::vector<forces::JointTorqueSlot> slots;
+    for (int c : settings_.actuated_coordinates) slots.push_back({system_->slot(c).mobod, system_->slot(c).mobility});
+    joint_torques_ = system_->forces().add(new forces::JointTorques(system_->matter(), system_->forces().getMySubsystemIndex(), slots));
+  }
   MultibodySystem& mbs = system_->system();
   mbs.addEventHandler(new FallDetector(*this, settings_.fall_time_window_s, mbs.getDefaultTimeScale()));  // owned by the system
   system_->realize_topology();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/common/simbody.h"
+#include "core/forces/joint_torques.h"
 #include "core/multibody/model_system.h"
 #include "core/musculature/muscle_forces.h"
 #include "core/rig/anatomy.h"
@@ -26,6 +27,11 @@ struct StanceModelSettings {
   // Model coordinates held at their posture value by a constraint (for example
   // those no muscle spans: model::coordinates_no_muscle_spans).
   std::vector<int> locked_coordinates;
+  // The values they are held at, one per model coordinate; empty: `posture`.
+  std::vector<double> locked_q;
+  // Model coordinates driven by an ideal joint actuator (a constant generalized
+  // force set in the State: joint_torques()).
+  std::vector<int> actuated_coordinates;
 };
 
 class StanceModel {
@@ -37,6 +43,8 @@ class StanceModel {
   const multibody::ModelSystem& system() const { return *system_; }
   const rig::StanceRig& rig() const { return rig_; }
   const musculature::MuscleForces& muscles() const { return *muscles_; }
+  // The joint actuators of settings().actuated_coordinates, in that order; nullptr without any.
+  const forces::JointTorques* joint_torques() const { return joint_torques_; }
   const StanceModelSettings& settings() const { return settings_; }
   double body_mass_kg() const { return mass_kg_; }
 
@@ -56,6 +64,7 @@ class StanceModel {
   std::unique_ptr<multibody::ModelSystem> system_;
   rig::StanceRig rig_;
   const musculature::MuscleForces* muscles_ = nullptr;
+  const forces::JointTorques* joint_torques_ = nullptr;
   double mass_kg_ = 0.0;
 };
 

@@ -20,6 +20,12 @@ toml::array number_list(const auto& values) {
   return list;
 }
 
+toml::array text_list(const std::vector<std::string>& values) {
+  toml::array list;
+  for (const std::string& v : values) list.push_back(v);
+  return list;
+}
+
 toml::table model_table(const ModelSection& m) {
   toml::table t{{"file", m.file}, {"posture", m.posture}, {"solve_equilibrium", m.solve_equilibrium},
                 {"com_over_bos", m.com_over_bos}, {"optimise_posture", m.optimise_posture}};
@@ -28,6 +34,8 @@ toml::table model_table(const ModelSection& m) {
     for (const auto& [name, value] : m.posture_overrides) overrides.insert_or_assign(name, value);
     t.insert_or_assign("posture_overrides", std::move(overrides));
   }
+  // Absent when empty, so that the identity of a study without them is unchanged.
+  if (!m.locked_coordinates.empty()) t.insert_or_assign("locked_coordinates", text_list(m.locked_coordinates));
   return t;
 }
 
@@ -94,6 +102,13 @@ toml::table coactivation_table(const CoactivationSection& c) {
                 {"max_iterations", c.max_iterations}};
   if (!c.levels_Nm_per_rad.empty()) t.insert_or_assign("levels_Nm_per_rad", number_list(c.levels_Nm_per_rad));
   if (c.min_activation) t.insert_or_assign("min_activation", *c.min_activation);
+  // Absent when empty, so that the identity of a study without them is unchanged.
+  if (!c.actuated_coordinates.empty()) t.insert_or_assign("actuated_coordinates", text_list(c.actuated_coordinates));
+  if (!c.reserves.empty()) {
+    toml::table reserves;
+    for (const auto& [name, penalty] : c.reserves) reserves.insert_or_assign(name, penalty);
+    t.insert_or_assign("reserves", std::move(reserves));
+  }
   return t;
 }
 

@@ -222,6 +222,7 @@ const std::vector<KeyBound>& table() {
        "joint stiffnesses a musculature can reach; also keeps each level's id within the store's 64 bytes"},
       {"coactivation.activation_exponent", from(1.0, 100.0, ""), "a convex objective that double precision can evaluate"},
       {"coactivation.reserve_penalty", from(1e-6, 1e12, ""), kSolver},
+      {"coactivation.reserves", from(1e-6, 1e12, ""), kSolver},
       {"coactivation.tolerance", from(1e-14, 1.0, ""), kSolver},
   };
   return bounds;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "core/common/input_error.h"
 #include "runner/spec/did_you_mean.h"
 
@@ -23,9 +25,46 @@ std::vector<std::string> names_of(const std::vector<Element>& elements) {
                                                            match ? fmt::format(" (did you mean \"{}\"?)", *match) : ""));
 }
 
+[[noreturn]] void fail_at_key(const SweepSpec& spec, const std::string& key, const std::string& problem) {
+  throw InputError({spec.source_file, 0, key}, problem);
+}
+
+// A coordinate the study may lock, actuate or give a reserve: one of the model's,
+// of a joint below the root (the root is placed by the standing equilibrium),
+// that muscles span (the others are locked already).
+void check_balance_coordinate(const SweepSpec& spec, const model::Model& model, const std::string& key, const std::string& name) {
+  const std::optional<int> c = model.find_coordinate(name);
+  if (!c) fail_unknown_name(spec, key, "coordinate", name, names_of(model.coordinates));
+  if (model.joints.at(model.coordinates[*c].joint).parent_body == 0)
+    fail_at_key(spec, key, fmt::format("\"{}\" is a coordinate of the root joint, which the standing equilibrium places; "
+                                       "expected a coordinate of a joint below it", name));
+  const std::vector<int> unspanned = model::coordinates_no_muscle_spans(model);
+  if (std::find(unspanned.begin(), unspanned.end(), *c) != unspanned.end())
+    fail_at_key(spec, key, fmt::format("no muscle spans \"{}\": the stance model locks it already", name));
+}
+
 }  // namespace
 
 void check_spec_against_model(const SweepSpec& spec, const model::Model& model) {
+  for (const std::string& name : spec.model.locked_coordinates)
+    check_balance_coordinate(spec, model, "model.locked_coordinates", name);
+  auto locked = [&](const std::string& name) {
+    const auto& study = spec.model.locked_coordinates;
+    return std::find(study.begin(), study.end(), name) != study.end() || model.coordinates[*model.find_coordinate(name)].locked;
+  };
+  for (const std::string& name : spec.coactivation.actuated_coordinates) {
+    check_balance_coordinate(spec, model, "coactivation.actuated_coordinates", name);
+    if (locked(name))
+      fail_at_key(spec, "coactivation.actuated_coordinates",
+                  fmt::format("\"{}\" is locked ([model] locked_coordinates or the model file): a coordinate is either locked "
+                              "or held by a joint actuator, not both", name));
+  }
+  for (const auto& [name, penalty] : spec.coactivation.reserves) {
+    check_balance_coordinate(spec, model, "coactivation.reserves." + name, name);
+    if (locked(name))
+      fail_at_key(spec, "coactivation.reserves." + name,
+                  fmt::format("\"{}\" is locked ([model] locked_coordinates or the model file): a locked coordinate needs no reserve", name));
+  }
   for (const auto& [name, value] : spec.model.posture_overrides)
     if (!model.find_coordinate(name)) fail_unknown_name(spec, "model.posture_overrides." + name, "coordinate", name, names_of(model.coordinates));
   const auto& spheres = spec.rig.contact.spheres;

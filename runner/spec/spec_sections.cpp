@@ -130,6 +130,8 @@ ModelSection read_model_section(Fields f, const fs::path& spec_folder) {
   m.solve_equilibrium = f.boolean("solve_equilibrium", m.solve_equilibrium);
   m.com_over_bos = f.choice("com_over_bos", m.com_over_bos, kComOverBos);
   m.optimise_posture = f.boolean("optimise_posture", m.optimise_posture);
+  // Names are checked against the model once it is read (model_consistency).
+  m.locked_coordinates = f.name_list("locked_coordinates");
   f.finish();
   return m;
 }
@@ -178,6 +180,11 @@ CoactivationSection read_coactivation_section(Fields f) {
   c.stiffness_estimate = enum_choice(f, "stiffness_estimate", c.stiffness_estimate, kStiffnessEstimates);
   c.reserve_actuators = f.boolean("reserve_actuators", c.reserve_actuators);
   c.reserve_penalty = f.number("reserve_penalty", c.reserve_penalty, bound("coactivation.reserve_penalty"));
+  c.actuated_coordinates = f.name_list("actuated_coordinates");
+  c.reserves = f.number_table("reserves", bound("coactivation.reserves"));
+  for (const std::string& name : c.actuated_coordinates)
+    if (c.reserves.contains(name))
+      f.fail("reserves", fmt::format("\"{}\" is also in actuated_coordinates: an actuated coordinate needs no reserve", name));
   c.tolerance = f.number("tolerance", c.tolerance, bound("coactivation.tolerance"));
   c.max_iterations = f.integer("max_iterations", c.max_iterations, 1);
   f.finish();

@@ -49,6 +49,9 @@ struct ModelSection {
   // joint angles. docs/optimisation.md, "Standing posture: COM over the base of support".
   std::string com_over_bos = "ankle";
   bool optimise_posture = false;  // full posture optimisation of method.md 2.2
+  // Coordinates locked for the study, besides the model's own locks and those no
+  // muscle spans: held at their value in the standing posture.
+  std::vector<std::string> locked_coordinates;
 
   bool operator==(const ModelSection&) const = default;
 };
@@ -82,6 +85,10 @@ struct CoactivationSection {
   StiffnessEstimate stiffness_estimate = StiffnessEstimate::Srs;
   bool reserve_actuators = false;
   double reserve_penalty = 1.0e3;
+  // Balanced coordinates held by an ideal joint actuator instead of the muscles.
+  std::vector<std::string> actuated_coordinates;
+  // A reserve actuator on each named coordinate with its own penalty.
+  std::map<std::string, double> reserves;
   double tolerance = 1.0e-8;                    // Ipopt tol (constraints held to 1e-10 regardless)
   int max_iterations = 1000;
 

@@ -180,14 +180,23 @@ std::vector<std::string> Fields::choice_list(std::string_view key, const std::ve
                                              std::span<const char* const> options) {
   const toml::node* node = lookup(key);
   if (!node) return fallback;
+  if (node->is_array() && node->as_array()->empty())
+    fail_at(node, dotted(key), fmt::format("is empty; expected at least one of: {}", joined(options, ", ")));
+  return name_list(key, [&](const toml::node* element, const std::string& element_dotted, const std::string& value) {
+    if (std::find(options.begin(), options.end(), value) == options.end())
+      fail_at(element, element_dotted, fmt::format("unknown value \"{}\"; expected one of: {}", value, joined(options, ", ")));
+  });
+}
+
+std::vector<std::string> Fields::name_list(std::string_view key, const NameCheck& check) {
+  const toml::node* node = lookup(key);
+  if (!node) return {};
   const toml::array* list = node->as_array();
   if (!list) fail_at(node, dotted(key), fmt::format("expected a list of strings, found {}", describe(*node)));
-  if (list->empty()) fail_at(node, dotted(key), fmt::format("is empty; expected at least one of: {}", joined(options, ", ")));
   std::vector<std::string> values;
   for (std::size_t i = 0; i < list->size(); ++i) {
     std::string value = text_of(*list->get(i), element_key(dotted(key), i));
-    if (std::find(options.begin(), options.end(), value) == options.end())
-      fail_at(list->get(i), element_key(dotted(key), i), fmt::format("unknown value \"{}\"; expected one of: {}", value, joined(options, ", ")));
+    if (check) check(list->get(i), element_key(dotted(key), i), value);
     if (std::find(values.begin(), values.end(), value) != values.end())
       fail_at(list->get(i), element_key(dotted(key), i), fmt::format("\"{}\" is listed twice", value));
     values.push_back(value);

@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include <array>
+#include <functional>
 #include <map>
 #include <optional>
 #include <span>
@@ -49,6 +50,10 @@ class Fields {
   // A non-empty list of distinct choices.
   std::vector<std::string> choice_list(std::string_view key, const std::vector<std::string>& fallback,
                                        std::span<const char* const> options);
+  // A list of distinct strings, possibly empty; empty when the key is absent.
+  // `check` (optional) may reject an element: it gets the element, its dotted key and its text.
+  using NameCheck = std::function<void(const toml::node*, const std::string&, const std::string&)>;
+  std::vector<std::string> name_list(std::string_view key, const NameCheck& check = {});
   std::array<double, 3> vec3(std::string_view key, const std::array<double, 3>& fallback, const NumberRule& rule);
   // A list or an inclusive {start, stop, step} range, sorted, distinct at 1e-9
   // (runner/spec/axis.h); nullopt when the key is absent.
@@ -66,12 +71,12 @@ class Fields {
   std::string dotted(std::string_view key) const;
   // Fails at the key's node, or at the table when the key is absent.
   [[noreturn]] void fail(std::string_view key, const std::string& problem) const;
+  [[noreturn]] void fail_at(const toml::node* node, const std::string& dotted_key, const std::string& problem) const;
   // "missing; expected ...", pointing at a present unknown key that looks like a typo of it.
   std::string missing(std::string_view key, std::string_view expected) const;
 
  private:
   const toml::node* lookup(std::string_view key);
-  [[noreturn]] void fail_at(const toml::node* node, const std::string& dotted_key, const std::string& problem) const;
   double to_number(const toml::node& node, const std::string& dotted_key, const NumberRule& rule) const;
   std::vector<double> list_values(const toml::node& node, const std::string& dotted_key, const NumberRule& rule) const;
   std::vector<double> range_values(const toml::table& range, const std::string& dotted_key, const NumberRule& rule) const;

@@ -386,10 +386,5 @@ TEST(StancePhysics, TheWallClockLimitAndTheCancelFlagStopASimulation) {
   EXPECT_EQ(out.error, "cancelled");
 }
 
-TEST(StancePhysics, ThePostureOptimisationIsRefusedAsBadInput) {
-  spec::SweepSpec spec = spec::read_spec_file(source_path("examples/quick.toml"), {"model.optimise_posture=true"});
-  EXPECT_THROW(StancePhysics(spec, plan::make_plan(spec)), InputError);
-}
-
 }  // namespace
 }  // namespace stancesweep::test
