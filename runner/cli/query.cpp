@@ -3,6 +3,7 @@
 
 #include "results/query/format.h"
 #include "results/query/select.h"
+#include "results/query/stack.h"
 #include "results/store.h"
 #include "runner/cli/commands.h"
 #include "runner/cli/exit_codes.h"
@@ -12,7 +13,7 @@ namespace stancesweep::cli {
 namespace {
 
 struct QueryOptions {
-  std::string store;
+  std::vector<std::string> stores;
   std::string table;
   std::string where;
   std::string columns;
@@ -21,12 +22,19 @@ struct QueryOptions {
   std::optional<std::size_t> limit;
 };
 
+// One store: its table as it is. Several: their rows stacked, after a `store` column naming each.
+results::Table read_table(const std::vector<std::string>& stores, const std::string& name) {
+  std::vector<std::pair<std::string, results::Table>> tables;
+  for (const std::string& path : stores)
+    tables.emplace_back(path, results::Store::open(path, results::Store::Access::ReadOnly).table(name));
+  return tables.size() == 1 ? std::move(tables.front().second) : results::query::stack_tables(tables);
+}
+
 int run_query(const QueryOptions& o) {
   // The expression is checked before the store is read, so a typo fails fast.
   results::query::Filter keep_all;
   results::query::Filter filter = o.where.empty() ? keep_all : results::query::parse_where(o.where);
-  results::Store store = results::Store::open(o.store, results::Store::Access::ReadOnly);
-  results::Table table = store.table(o.table);
+  results::Table table = read_table(o.stores, o.table);
   std::vector<std::size_t> rows = results::query::matching_rows(table, filter);
   std::vector<std::string> columns = results::query::choose_columns(table, o.columns);
   results::query::sort_rows(table, results::query::parse_sort(table, o.sort), rows);
@@ -40,7 +48,8 @@ int run_query(const QueryOptions& o) {
 void add_query_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("query", "Print a table of a results store, optionally filtered");
   auto o = std::make_shared<QueryOptions>();
-  cmd->add_option("STORE", o->store, "Results store (.h5)")->required();
+  cmd->add_option("STORE", o->stores, "Results stores (.h5); with several, their rows one after another, after a column 'store' naming each")
+      ->required();
   cmd->add_option("--table", o->table, "Table to print")->required()->check(CLI::IsMember(results::Store::table_names()));
   cmd->add_option("--where", o->where,
                   "Comparisons (== != < <= > >=, in (...), not in (...)) combined with and, or and parentheses, e.g. "

@@ -7,6 +7,7 @@
 #include "core/common/input_error.h"
 #include "results/query/format.h"
 #include "results/query/select.h"
+#include "results/query/stack.h"
 
 namespace stancesweep::results::query {
 namespace {
@@ -173,6 +174,47 @@ TEST(QueryFormat, TablesAlignNumbersRight) {
   t.add_column("name", ColumnKind::String, 0).values = std::vector<std::string>{"a", "bbb"};
   t.add_column("value", ColumnKind::Float64, 0).values = std::vector<double>{1.5, 100};
   EXPECT_EQ(render(t, Format::Table), "name  value\na       1.5\nbbb     100\n");
+}
+
+}  // namespace
+}  // namespace stancesweep::results::query
+
+namespace stancesweep::results::query {
+namespace {
+
+TEST(QueryStack, RowsOfEveryStoreFollowAStoreColumnAndMissingColumnsAreEmpty) {
+  Table older("tasks");  // a store without the `fell` and `error` columns
+  older.add_column("task_id", ColumnKind::Int64, 0).values = std::vector<std::int64_t>{7};
+  older.add_column("target_knee_stiffness", ColumnKind::Float64, 0).values = std::vector<double>{150};
+  older.add_column("axis_only_here", ColumnKind::String, 0).values = std::vector<std::string>{"rigid"};
+  Table stacked = stack_tables({{"a.h5", sample_table()}, {"b.h5", older}});
+  EXPECT_EQ(stacked.name(), "tasks");
+  std::vector<std::string> expected_columns{"store", "task_id", "muscle_model", "target_knee_stiffness", "fell", "error", "axis_only_here"};
+  EXPECT_EQ(stacked.column_names(), expected_columns);
+  ASSERT_EQ(stacked.rows(), 5u);
+  EXPECT_EQ(stacked.strings("store"), (std::vector<std::string>{"a.h5", "a.h5", "a.h5", "a.h5", "b.h5"}));
+  EXPECT_EQ(stacked.ints("task_id"), (std::vector<std::int64_t>{9007199254740993, 2, 3, 4, 7}));
+  EXPECT_EQ(stacked.doubles("target_knee_stiffness")[4], 150.0);
+  EXPECT_TRUE(std::isnan(stacked.doubles("target_knee_stiffness")[2]));
+  EXPECT_EQ(stacked.strings("muscle_model")[4], "") << "b.h5 has no muscle_model column";
+  EXPECT_EQ(stacked.strings("axis_only_here"), (std::vector<std::string>{"", "", "", "", "rigid"}));
+  EXPECT_EQ(matching_rows(stacked, parse_where("store == \"b.h5\"")), (std::vector<std::size_t>{4}));
+}
+
+TEST(QueryStack, AColumnOfAnotherKindOrAStoreColumnIsAnInputError) {
+  Table other("tasks");
+  other.add_column("fell", ColumnKind::String, 0).values = std::vector<std::string>{"yes"};
+  try {
+    stack_tables({{"a.h5", sample_table()}, {"b.h5", other}});
+    ADD_FAILURE() << "accepted a column of another kind";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "b.h5");
+    EXPECT_NE(std::string(e.what()).find("column fell"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a.h5"), std::string::npos) << e.what();
+  }
+  Table labelled("tasks");
+  labelled.add_column("store", ColumnKind::String, 1);
+  EXPECT_THROW(stack_tables({{"a.h5", labelled}, {"b.h5", labelled}}), InputError);
 }
 
 }  // namespace

@@ -195,6 +195,22 @@ TEST(QueryCommand, SortAndLimitPickTheRowsInOrder) {
   }
 }
 
+TEST(QueryCommand, SeveralStoresStackTheirRowsAfterAStoreColumn) {
+  PartialStore a = partial_store("query-stores-a"), b = partial_store("query-stores-b");
+  test::CommandResult r = test::run_stancesweep("query " + shell_quoted(a.path) + " " + shell_quoted(b.path) +
+                                                " --table tasks --format json --columns store,task_id,status --where 'status != \"pending\"'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto rows = nlohmann::json::parse(r.out);
+  std::size_t committed = a.tasks.done + a.tasks.failed;
+  ASSERT_EQ(rows.size(), 2 * committed);
+  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i]["store"], i < committed ? a.path : b.path) << i;
+  r = test::run_stancesweep("query " + shell_quoted(a.path) + " --table tasks --format csv");
+  EXPECT_EQ(r.out.rfind("task_id,", 0), 0u) << "one store: no store column, as before";
+  r = test::run_stancesweep("query " + shell_quoted(a.path) + " " + shell_quoted(a.path + ".missing") + " --table tasks");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(a.path + ".missing"), std::string::npos) << r.err;
+}
+
 TEST(QueryCommand, BadArgumentsAreExitCode2WithAClearMessage) {
   PartialStore p = partial_store("query-errors");
   std::string store = shell_quoted(p.path);
