@@ -133,7 +133,8 @@ Figure balance_figure(const StudyView& study, const BalanceTask& balance) {
   Figure f{"figure-balance",
            "Centre of mass and base of support over time",
            balance_caption(balance),
-           {direction_panel(balance, max_vertices, true), direction_panel(balance, max_vertices, false)}};
+           {direction_panel(balance, max_vertices, true), direction_panel(balance, max_vertices, false)},
+           {}};
   for (LinePlot& panel : f.panels) panel.note = missing_trajectory_note(balance);
   return f;
 }

@@ -94,7 +94,9 @@ std::string header_html(const Report& r) {
   out += "<nav>";
   for (const auto& [id, name] : std::vector<std::pair<std::string, std::string>>{{"store-status", "Status"},
                                                                                  {"figure-stability", "Stability"},
+                                                                                 {"figure-stability-heatmap", "S heat maps"},
                                                                                  {"figure-overall", "Overall"},
+                                                                                 {"figure-overall-heatmap", "Overall heat maps"},
                                                                                  {"figure-activations", "Activations"},
                                                                                  {"figure-group-forces", "Group forces"},
                                                                                  {"figure-joint-stiffness", "Joint stiffness"},
@@ -147,6 +149,7 @@ std::string status_html(const StudyView& s) {
 std::string figure_html(const Figure& f) {
   std::string out = fmt::format("<figure id=\"{}\"><h2>{}</h2>", esc(f.id), esc(f.heading));
   for (const LinePlot& panel : f.panels) out += render_line_plot(panel);
+  for (const HeatMap& map : f.heat_maps) out += render_heat_map(map);
   return out + fmt::format("<figcaption>{}</figcaption></figure>", esc(f.caption));
 }
 

@@ -22,6 +22,7 @@ constexpr std::size_t kLegendCharacters = 32;  // what fits beside the swatch at
 constexpr double kLegendRow = 18.0;
 constexpr double kPlotRight = kWidth - kLegendWidth - 14.0;
 constexpr double kTickLength = 5.0;
+constexpr std::size_t kLongTitle = 70;  // characters that fit above the plot at 16 px; longer titles get 12 px
 
 struct Range {
   double min = std::numeric_limits<double>::infinity();
@@ -79,6 +80,7 @@ struct Frame {
 struct Axes {
   Frame frame;
   std::vector<double> x_ticks, y_ticks;
+  std::vector<std::string> x_tick_labels;  // categories; empty for numeric ticks
 };
 
 Range data_range(const LinePlot& plot, bool along_x) {
@@ -99,11 +101,21 @@ Range data_range(const LinePlot& plot, bool along_x) {
 Axes make_axes(const LinePlot& plot, double height) {
   Axes a;
   a.frame.bottom = height - kPlotBottomMargin;
-  Range x = data_range(plot, true);
-  a.x_ticks = nice_ticks(x.min, x.max);
+  if (!plot.x_categories.empty()) {
+    a.frame.x = {-0.5, static_cast<double>(plot.x_categories.size()) - 0.5};
+    for (std::size_t i = 0; i < plot.x_categories.size(); ++i) a.x_ticks.push_back(static_cast<double>(i));
+    a.x_tick_labels = plot.x_categories;
+  } else {
+    // The data's own range: a grid from -0.3 to 0.3 m is not drawn out to the next round tick.
+    a.frame.x = data_range(plot, true);
+    a.x_ticks = nice_ticks(a.frame.x.min, a.frame.x.max);
+    std::erase_if(a.x_ticks, [&](double t) {
+      double slack = 1e-9 * (a.frame.x.max - a.frame.x.min);
+      return t < a.frame.x.min - slack || t > a.frame.x.max + slack;
+    });
+  }
   Range y = plot.y_range ? Range{plot.y_range->min, plot.y_range->max} : data_range(plot, false);
   a.y_ticks = nice_ticks(y.min, y.max);
-  a.frame.x = {a.x_ticks.front(), a.x_ticks.back()};
   a.frame.y = plot.y_range ? y : Range{a.y_ticks.front(), a.y_ticks.back()};
   std::erase_if(a.y_ticks, [&](double t) { return t < a.frame.y.min - 1e-12 || t > a.frame.y.max + 1e-12; });
   return a;
@@ -132,11 +144,12 @@ std::string axes_svg(const LinePlot& plot, const Axes& a) {
   int x_decimals = decimals_for(a.x_ticks.size() > 1 ? a.x_ticks[1] - a.x_ticks[0] : 1.0);
   int y_decimals = decimals_for(a.y_ticks.size() > 1 ? a.y_ticks[1] - a.y_ticks[0] : 1.0);
   out += "<g font-size=\"12\" fill=\"#222222\" stroke=\"#333333\">";
-  for (double t : a.x_ticks)
+  for (std::size_t i = 0; i < a.x_ticks.size(); ++i)
     out += fmt::format(
         "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\"/><text x=\"{0:.1f}\" y=\"{3:.1f}\" "
         "text-anchor=\"middle\" stroke=\"none\">{4}</text>",
-        f.sx(t), f.bottom, f.bottom + kTickLength, f.bottom + 19.0, tick_text(t, x_decimals));
+        f.sx(a.x_ticks[i]), f.bottom, f.bottom + kTickLength, f.bottom + 19.0,
+        a.x_tick_labels.empty() ? tick_text(a.x_ticks[i], x_decimals) : escape_xml(a.x_tick_labels[i]));
   for (double t : a.y_ticks)
     out += fmt::format(
         "<line x1=\"{1:.1f}\" y1=\"{0:.1f}\" x2=\"{2:.1f}\" y2=\"{0:.1f}\"/><text x=\"{3:.1f}\" y=\"{4:.1f}\" "
@@ -209,7 +222,7 @@ std::string markers_svg(const PlotSeries& s, const Frame& f) {
 
 std::string data_svg(const LinePlot& plot, const Frame& f) {
   std::string out = fmt::format("<clipPath id=\"{}-clip\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/></clipPath>",
-                                escape_xml(plot.id), f.left, f.top - 4.0, f.right - f.left, f.bottom - f.top + 8.0);
+                                escape_xml(plot.id), f.left - 4.0, f.top - 4.0, f.right - f.left + 8.0, f.bottom - f.top + 8.0);
   out += fmt::format("<g clip-path=\"url(#{}-clip)\">", escape_xml(plot.id));
   for (const ReferenceLine& line : plot.references) out += reference_svg(line, f);
   for (const PlotSeries& s : plot.series)
@@ -310,8 +323,8 @@ std::string render_line_plot(const LinePlot& plot) {
       "height=\"{2:.0f}\" "
       "font-family=\"Helvetica, Arial, sans-serif\" role=\"img\" aria-labelledby=\"{0}-title\">"
       "<title id=\"{0}-title\">{3}</title><rect width=\"{1:.0f}\" height=\"{2:.0f}\" fill=\"#ffffff\"/>"
-      "<text x=\"{4:.1f}\" y=\"26\" font-size=\"16\" font-weight=\"bold\" fill=\"#111111\">{3}</text>",
-      id, kWidth, height, escape_xml(plot.title), kPlotLeft);
+      "<text x=\"{4:.1f}\" y=\"26\" font-size=\"{5}\" font-weight=\"bold\" fill=\"#111111\">{3}</text>",
+      id, kWidth, height, escape_xml(plot.title), kPlotLeft, plot.title.size() > kLongTitle ? 12 : 16);
   out += axes_svg(plot, axes);
   out += data_svg(plot, axes.frame);
   out += legend_svg(plot);

@@ -52,6 +52,9 @@ struct LinePlot {
   std::vector<PlotSeries> series;
   std::vector<ReferenceLine> references;
   std::optional<AxisRange> y_range;  // fixed; otherwise from the data
+  // Text values along x (tendon "compliant", "rigid"): point i of a series at
+  // x = i, a tick labelled by each. Empty: x is a number, its range the data's.
+  std::vector<std::string> x_categories;
   std::string note;                  // written across the plot area, e.g. why it is empty
 };
 

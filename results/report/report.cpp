@@ -1,6 +1,9 @@
 #include "results/report/report.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <iterator>
+#include <stdexcept>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -41,6 +44,18 @@ ordered_json plot_json(const LinePlot& plot) {
           {"series", std::move(series)},
           {"references", std::move(references)},
           {"note", plot.note}};
+}
+
+ordered_json heat_map_json(const HeatMap& m) {
+  ordered_json values = ordered_json::array();
+  for (const std::vector<double>& row : m.values) {
+    ordered_json cells = ordered_json::array();
+    for (double v : row) cells.push_back(number(v));
+    values.push_back(std::move(cells));
+  }
+  return {{"title", m.title},         {"subtitle", m.subtitle}, {"x_label", m.x_label},           {"y_label", m.y_label},
+          {"value_label", m.value_label}, {"x_categories", m.x_categories}, {"y_categories", m.y_categories},
+          {"values", std::move(values)},  {"note", m.note}};
 }
 
 ordered_json counts_json(const StageCounts& c) {
@@ -90,28 +105,66 @@ void replace_file(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-Report build_report(const Store& store, ReportOptions options) {
+Report build_report(const std::vector<const Store*>& stores, ReportOptions options) {
+  std::vector<StudyView> studies;
+  for (const Store* store : stores) {
+    StudyView view = read_study_view(*store);
+    auto same = std::find_if(studies.begin(), studies.end(), [&](const StudyView& s) {
+      return s.definition.provenance.spec_sha256 == view.definition.provenance.spec_sha256;
+    });
+    if (same == studies.end()) {
+      studies.push_back(std::move(view));
+      continue;
+    }
+    try {
+      absorb_split_part(*same, view);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({store->path(), 0, "STORE"}, e.what());
+    }
+  }
   Report r;
-  r.study = read_study_view(store);
-  r.balance = choose_balance_task(store, r.study, options.balance_task_id);
+  r.study = std::move(studies.front());
+  r.other_studies.assign(std::make_move_iterator(studies.begin() + 1), std::make_move_iterator(studies.end()));
+  std::vector<const StudyView*> all{&r.study};
+  for (const StudyView& s : r.other_studies) all.push_back(&s);
+  StudyAxes axes = study_axes(all);
+  r.axis_names = axes.names;
+  r.axes = choose_axes(axes, options.x_axis, options.group_axis, options.heatmap_axes);
+  r.balance = choose_balance_task(*stores.front(), r.study, options.balance_task_id);
   r.muscle_groups = std::move(options.muscle_groups);
   r.generator_version = std::move(options.generator_version);
-  r.figures = {stability_figure(r.study),       overall_figure(r.study),
-               activation_figure(r.study),      group_force_figure(r.study, r.muscle_groups),
-               joint_stiffness_figure(r.study), balance_figure(r.study, r.balance)};
+  r.figures = {stability_figure(r.study),
+               stability_heat_figure(axes),
+               overall_axis_figure(axes, r.axes),
+               overall_heat_figure(axes, r.axes),
+               activation_figure(r.study),
+               group_force_figure(r.study, r.muscle_groups),
+               joint_stiffness_figure(r.study),
+               balance_figure(r.study, r.balance)};
   return r;
 }
 
+Report build_report(const Store& store, ReportOptions options) {
+  return build_report(std::vector<const Store*>{&store}, std::move(options));
+}
+
 std::string report_data_json(const Report& report) {
-  ordered_json figures = ordered_json::array(), plots = ordered_json::object();
+  ordered_json figures = ordered_json::array(), plots = ordered_json::object(), heat_maps = ordered_json::object();
   for (const Figure& f : report.figures) {
-    ordered_json panel_ids = ordered_json::array();
+    ordered_json panel_ids = ordered_json::array(), map_ids = ordered_json::array();
     for (const LinePlot& p : f.panels) {
       panel_ids.push_back(p.id);
       plots[p.id] = plot_json(p);
     }
-    figures.push_back({{"id", f.id}, {"panels", std::move(panel_ids)}});
+    for (const HeatMap& m : f.heat_maps) {
+      map_ids.push_back(m.id);
+      heat_maps[m.id] = heat_map_json(m);
+    }
+    figures.push_back({{"id", f.id}, {"panels", std::move(panel_ids)}, {"heat_maps", std::move(map_ids)}});
   }
+  ordered_json other_stores = ordered_json::array();
+  for (const StudyView& o : report.other_studies) other_stores.push_back({{"path", o.store_path}, {"parts", o.part_paths}});
+  const std::vector<std::string>& names = report.axis_names;
   const StudyView& s = report.study;
   ordered_json data = {{"format", "stancesweep-report-data"},
                        {"version", 1},
@@ -119,11 +172,19 @@ std::string report_data_json(const Report& report) {
                        {"store",
                         {{"path", s.store_path},
                          {"spec_sha256", s.definition.provenance.spec_sha256},
+                         {"parts", s.part_paths},
                          {"partial", s.partial()},
                          {"levels", counts_json(s.level_counts)},
                          {"tasks", counts_json(s.task_counts)}}},
+                       {"other_stores", std::move(other_stores)},
+                       {"axes",
+                        {{"names", names},
+                         {"x", names.at(report.axes.x)},
+                         {"group", names.at(report.axes.group)},
+                         {"heatmap", {names.at(report.axes.heat_x), names.at(report.axes.heat_y)}}}},
                        {"figures", std::move(figures)},
                        {"plots", std::move(plots)},
+                       {"heat_maps", std::move(heat_maps)},
                        {"muscle_groups", groups_json(report.muscle_groups)},
                        {"balance_task", balance_json(report.balance)}};
   return data.dump();
@@ -138,12 +199,15 @@ std::vector<std::string> write_report_svgs(const Report& report, const std::stri
   std::filesystem::create_directories(folder, error);
   if (error) throw InputError({folder, 0, "-o"}, "cannot create the folder for the SVG files: " + error.message());
   std::vector<std::string> written;
-  for (const Figure& f : report.figures)
-    for (const LinePlot& p : f.panels) {
-      std::string path = (std::filesystem::path(folder) / (p.id + ".svg")).string();
-      replace_file(path, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + render_line_plot(p) + "\n");
-      written.push_back(path);
-    }
+  auto write = [&](const std::string& id, const std::string& svg) {
+    std::string path = (std::filesystem::path(folder) / (id + ".svg")).string();
+    replace_file(path, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svg + "\n");
+    written.push_back(path);
+  };
+  for (const Figure& f : report.figures) {
+    for (const LinePlot& p : f.panels) write(p.id, render_line_plot(p));
+    for (const HeatMap& m : f.heat_maps) write(m.id, render_heat_map(m));
+  }
   return written;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "results/report/axis_plots.h"
 #include "results/report/balance.h"
 #include "results/report/muscle_groups.h"
 #include "results/report/study_plots.h"
@@ -18,17 +19,26 @@ struct ReportOptions {
   std::optional<std::int64_t> balance_task_id;  // unset: the first task that fell
   MuscleGroupsInfo muscle_groups;               // computed by the caller, which knows the model
   std::string generator_version;                // of the stancesweep writing the report
+  // The axes of the axis figures by name (axes.h), empty for the defaults.
+  std::string x_axis, group_axis, heatmap_axes;  // heatmap_axes: "X,Y"
 };
 
 struct Report {
-  StudyView study;
+  StudyView study;                       // the first store's study (with the other parts of it folded in)
+  std::vector<StudyView> other_studies;  // further studies given, drawn in the axis figures only
+  std::vector<std::string> axis_names;   // every axis of the axis figures
+  AxisChoice axes;
   MuscleGroupsInfo muscle_groups;
   BalanceTask balance;
   std::vector<Figure> figures;  // in page order
   std::string generator_version;
 };
 
-// Reads the store once; InputError for a bad --task (balance.h).
+// Reads each store once; InputError for a bad --task (balance.h) or axis
+// (axis_plots.h). Stores of one study (the same specification SHA-256) are
+// combined into one; stores of other studies join the axis figures, told apart
+// by the `store` axis; the other figures are of the first study.
+Report build_report(const std::vector<const Store*>& stores, ReportOptions options);
 Report build_report(const Store& store, ReportOptions options);
 
 // The plotted data: every plot's series and points (NaN as null), the muscle

@@ -20,13 +20,6 @@ std::string muscle_model_name(const std::string& muscle_model) {
   return muscle_model;
 }
 
-// Short enough for a legend entry.
-std::string muscle_model_label(const std::string& muscle_model) {
-  if (muscle_model == "hill") return "Hill-type (hill)";
-  if (muscle_model == "srs") return "SRS springs (srs)";
-  return muscle_model;
-}
-
 // The base level first (least co-activation), then the targets ascending.
 std::vector<const LevelRecord*> levels_by_coactivation(const StudyView& study) {
   std::vector<const LevelRecord*> levels;
@@ -88,12 +81,6 @@ LinePlot stability_panel(const StudyView& study, const std::string& muscle_model
   return plot;
 }
 
-double overall_area_m(const StudyView& study, const std::string& muscle_model, const LevelRecord& level) {
-  const ConfigDefinition* config = study.config(muscle_model, level.definition.level_id);
-  const OverallRecord* overall = config ? study.overall_of(config->config_id) : nullptr;
-  return overall ? overall->stability.area_m : kNotANumber;
-}
-
 // The level with the highest target whose optimisation is done; nullptr if none.
 const LevelRecord* highest_done_level(const StudyView& study) {
   std::vector<const LevelRecord*> levels = study.target_levels();
@@ -120,6 +107,12 @@ std::vector<std::size_t> muscle_indices(const StudyView& study, const std::vecto
 
 }  // namespace
 
+std::string muscle_model_label(const std::string& muscle_model) {
+  if (muscle_model == "hill") return "Hill-type (hill)";
+  if (muscle_model == "srs") return "SRS springs (srs)";
+  return muscle_model;
+}
+
 std::string level_label(const LevelDefinition& level) {
   return level.is_base ? std::string("base") : fmt::format("{} Nm/rad", level.target_knee_stiffness_Nm_per_rad);
 }
@@ -131,28 +124,8 @@ Figure stability_figure(const StudyView& study) {
           "S = 0 when the model falls during the perturbation, 1 - exp(-T^2) when it falls T seconds after it, 1 when it still "
           "stands at the end. One curve per configuration; darker curves have a higher target knee stiffness (more co-activation), "
           "the palest is the base level. Gaps are tasks not done (pending or failed).",
-          std::move(panels)};
-}
-
-Figure overall_figure(const StudyView& study) {
-  LinePlot plot = target_plot("plot-overall", "Overall stability vs target knee stiffness", "overall stability (m): area under S(D)");
-  plot.legend_title = "muscle model";
-  std::vector<const LevelRecord*> levels = study.target_levels();
-  const LevelRecord* base = study.base_level();
-  for (const std::string& model : study.muscle_models()) {
-    PlotSeries style{model, muscle_model_label(model), muscle_model_colour(model), LineStyle::Solid};
-    plot.series.push_back(over_targets(style, levels, [&](const LevelRecord& l) { return overall_area_m(study, model, l); }));
-    double base_area_m = base ? overall_area_m(study, model, *base) : kNotANumber;
-    if (std::isfinite(base_area_m))
-      plot.references.push_back(
-          {ReferenceLine::Axis::Horizontal, base_area_m, model + " base level", muscle_model_colour(model), LineStyle::Dashed});
-  }
-  if (!any_value(plot.series) && plot.references.empty()) plot.note = "no configuration has all of its tasks done yet";
-  return {"figure-overall",
-          "Overall stability versus target knee stiffness",
-          "Area under S(D) over the displacement grid (trapezoid rule, D in metres), for configurations whose tasks are all done. "
-          "The base level (minimum activation, no stiffness target) is the dashed horizontal line of each muscle model.",
-          {plot}};
+          std::move(panels),
+          {}};
 }
 
 Figure activation_figure(const StudyView& study) {
@@ -177,7 +150,8 @@ Figure activation_figure(const StudyView& study) {
           fmt::format("Optimised activation of every muscle whose activation exceeds {:g} % at the highest level done ({}), at each "
                       "target. Activations are held constant during the simulations.",
                       100 * kActivationShown, at),
-          {plot}};
+          {plot},
+          {}};
 }
 
 Figure group_force_figure(const StudyView& study, const MuscleGroupsInfo& groups) {
@@ -200,7 +174,8 @@ Figure group_force_figure(const StudyView& study, const MuscleGroupsInfo& groups
           "Mean tendon force at the initial posture of the muscles in each group (both legs), from the static optimisation. "
           "Groups come from the signs of the moment arms at the initial posture (see Muscle groups below); flexors solid, "
           "extensors dashed.",
-          {plot}};
+          {plot},
+          {}};
 }
 
 Figure joint_stiffness_figure(const StudyView& study) {
@@ -232,7 +207,8 @@ Figure joint_stiffness_figure(const StudyView& study) {
           "Achieved joint stiffness versus target knee stiffness",
           "Flexion stiffness k = -dtau/dq achieved by each optimised activation set, with fibre short-range stiffness (SRS, solid; the "
           "estimate the optimisation targets) and with Hill muscle stiffness (dashed). The dotted line marks the targets (y = x).",
-          {plot}};
+          {plot},
+          {}};
 }
 
 }  // namespace stancesweep::results::report

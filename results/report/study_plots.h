@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "results/report/heat_map.h"
 #include "results/report/line_plot.h"
 #include "results/report/muscle_groups.h"
 #include "results/report/study_view.h"
@@ -16,6 +17,7 @@ struct Figure {
   std::string heading;
   std::string caption;  // plain text: what is drawn and how to read it
   std::vector<LinePlot> panels;
+  std::vector<HeatMap> heat_maps;  // drawn after the panels
 };
 
 // Muscles whose activation at the highest level exceeds this are plotted.
@@ -23,14 +25,15 @@ inline constexpr double kActivationShown = 0.10;
 
 // S(D), a panel per muscle model, a curve per configuration, darker for higher co-activation.
 Figure stability_figure(const StudyView& study);
-// Overall stability vs target knee stiffness, a line per muscle model; the base level dashed.
-Figure overall_figure(const StudyView& study);
 // Activations of the muscles above kActivationShown at the highest level vs target stiffness.
 Figure activation_figure(const StudyView& study);
 // Mean tendon force of each flexor and extensor group vs target stiffness.
 Figure group_force_figure(const StudyView& study, const MuscleGroupsInfo& groups);
 // Achieved hip, knee and ankle stiffness (SRS and Hill estimates) vs target, targets marked.
 Figure joint_stiffness_figure(const StudyView& study);
+
+// "Hill-type (hill)": a muscle model short enough for a legend entry.
+std::string muscle_model_label(const std::string& muscle_model);
 
 // "150 Nm/rad" for a level's legend entry, "base" for the base level.
 std::string level_label(const LevelDefinition& level);

@@ -13,6 +13,7 @@ namespace stancesweep::results::report {
 
 struct StudyView {
   std::string store_path;
+  std::vector<std::string> part_paths;  // the stores read: one, or several parts of one study
   StudyDefinition definition;
   StoreMetadata metadata;
   std::vector<LevelRecord> levels;     // store order
@@ -39,6 +40,13 @@ struct StudyView {
 };
 
 StudyView read_study_view(const Store& store);
+
+// Folds `part`, another store of the same study (same specification SHA-256,
+// e.g. one machine's share of it), into `study`: a level or task pending in
+// `study` and committed in `part` takes `part`'s row, and overall stability
+// is computed again from the tasks so combined. The path becomes "a.h5 + b.h5".
+// std::invalid_argument when the studies differ.
+void absorb_split_part(StudyView& study, const StudyView& part);
 
 bool is_done(const CommitState& state);
 

@@ -1,4 +1,5 @@
-// stancesweep report STORE.h5 -o report.html [--task CONFIG@D|ID] [--format html|svg] [--model FILE]
+// stancesweep report STORE.h5... -o report.html [--task CONFIG@D|ID] [--x AXIS] [--group AXIS] [--heatmap X,Y]
+//                    [--format html|svg] [--model FILE]
 #include "results/report/report.h"
 
 #include <fmt/format.h>
@@ -24,8 +25,9 @@ namespace {
 namespace report = results::report;
 
 struct ReportCommandOptions {
-  std::string store;
+  std::vector<std::string> stores;
   std::string output;
+  std::string x_axis, group_axis, heatmap_axes;
   std::string format = "html";
   TaskSelector task;
   std::string model_file;  // empty: the model the store names
@@ -77,11 +79,16 @@ report::MuscleGroupsInfo muscle_groups_for(const results::Store& store, const st
 }
 
 int run_report(const ReportCommandOptions& o) {
-  results::Store store = results::Store::open(o.store, results::Store::Access::ReadOnly);
+  std::vector<results::Store> stores;
+  for (const std::string& path : o.stores) stores.push_back(results::Store::open(path, results::Store::Access::ReadOnly));
+  const results::Store& first = stores.front();
   std::optional<std::int64_t> task_id;
-  if (o.task.given()) task_id = resolve_task(o.task, store.definition(), o.store);
-  report::ReportOptions options{task_id, muscle_groups_for(store, o.model_file), stancesweep_version()};
-  report::Report r = report::build_report(store, std::move(options));
+  if (o.task.given()) task_id = resolve_task(o.task, first.definition(), first.path());
+  report::ReportOptions options{task_id, muscle_groups_for(first, o.model_file), stancesweep_version(), o.x_axis, o.group_axis,
+                                o.heatmap_axes};
+  std::vector<const results::Store*> read;
+  for (const results::Store& s : stores) read.push_back(&s);
+  report::Report r = report::build_report(read, std::move(options));
   if (o.format == "svg") {
     std::vector<std::string> files = report::write_report_svgs(r, o.output);
     spdlog::info("wrote {} SVG files into {}", files.size(), o.output);
@@ -97,12 +104,20 @@ int run_report(const ReportCommandOptions& o) {
 void add_report_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("report", "One self-contained HTML page with the study's plots (or one SVG per plot)");
   auto o = std::make_shared<ReportCommandOptions>();
-  cmd->add_option("STORE", o->store, "Results store (.h5)")->required();
+  cmd->add_option("STORE", o->stores,
+                  "Results stores (.h5): one, the parts of one study (combined), or several studies (side by side in the axis figures)")
+      ->required();
   cmd->add_option("-o,--output", o->output, "The HTML file to write; with --format svg, the folder for the SVG files")->required();
   add_task_options(cmd, o->task, "Task whose COM and base of support are plotted over time (default: the first task that fell)");
   cmd->add_option("--format", o->format, "html: one page; svg: one <plot-id>.svg per plot, for papers")
       ->check(CLI::IsMember({"html", "svg"}))
       ->capture_default_str();
+  cmd->add_option("--x", o->x_axis,
+                  "Axis along x of the overall-stability figure: target_stiffness (default), muscle_model, store or a swept key "
+                  "(rig.contact.stiffness)");
+  cmd->add_option("--group", o->group_axis, "Axis with one line per value in the overall-stability figure (default: muscle_model)");
+  cmd->add_option("--heatmap", o->heatmap_axes,
+                  "X,Y: the two axes of the overall-stability heat map (default: --x and the first other axis with several values)");
   cmd->add_option("--model", o->model_file, "Model file for the muscle groups, when the one the store names has moved");
   cmd->callback([&action, o] { action = [o] { return run_report(*o); }; });
 }

@@ -13,3 +13,4 @@ find_package(ZLIB REQUIRED)
 ss_add_test(test_results_report_browser SOURCES report_browser_test.cpp headless_chromium.cpp png_image.cpp
             LIBS ss_report_test_fixture ZLIB::ZLIB)
 ss_add_test(test_results_report_size SOURCES report_size_test.cpp LIBS ss_report_test_fixture)
+ss_add_test(test_results_report_axes SOURCES report_axes_test.cpp LIBS ss_report_test_fixture ss_report)

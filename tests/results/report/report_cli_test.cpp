@@ -122,6 +122,8 @@ TEST(ReportCommand, SvgFormatWritesEachPlotOfThePageAsAFile) {
   json data = report_data(html);
   std::set<std::string> expected, written;
   for (const auto& [id, plot] : data["plots"].items()) expected.insert(id + ".svg");
+  for (const auto& [id, map] : data["heat_maps"].items()) expected.insert(id + ".svg");
+  EXPECT_FALSE(data["heat_maps"].empty()) << "the heat maps are files too";
   for (const fs::directory_entry& e : fs::directory_iterator(folder + "/figures")) written.insert(e.path().filename().string());
   EXPECT_EQ(written, expected);
   for (const std::string& file : written) {

@@ -1,0 +1,119 @@
+#include "results/report/heat_map.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace stancesweep::results::report {
+
+namespace {
+
+constexpr double kWidth = 880.0;
+constexpr double kLeft = 170.0;  // row labels
+constexpr double kTop = 66.0;  // title, subtitle and the rows' label above the cells
+constexpr double kRight = kWidth - 130.0;  // the colour bar beside
+constexpr double kBottomMargin = 70.0;
+constexpr double kMaxCellHeight = 34.0;
+constexpr double kMinHeight = 260.0;
+constexpr std::size_t kLabelCharacters = 24;
+// Cell values are written in cells at least this wide and tall.
+constexpr double kMinTextCellWidth = 34.0, kMinTextCellHeight = 16.0;
+
+AxisRange value_range(const HeatMap& m) {
+  if (m.value_range) return *m.value_range;
+  AxisRange r{INFINITY, -INFINITY};
+  for (const auto& row : m.values)
+    for (double v : row)
+      if (std::isfinite(v)) r = {std::min(r.min, v), std::max(r.max, v)};
+  if (!(r.min <= r.max)) return {0.0, 1.0};
+  if (r.min == r.max) return {r.min - 0.5, r.max + 0.5};
+  return r;
+}
+
+std::string short_label(const std::string& label) {
+  if (label.size() <= kLabelCharacters) return escape_xml(label);
+  return escape_xml(label.substr(0, kLabelCharacters - 1)) + "\u2026";
+}
+
+// Dark text on pale cells, white on dark ones.
+const char* text_colour(double fraction) { return fraction > 0.55 ? "#ffffff" : "#111111"; }
+
+}  // namespace
+
+std::string heat_colour(double fraction) {
+  // Stops of a yellow-green-blue ramp whose lightness falls monotonically.
+  static const std::array<std::array<double, 3>, 5> stops{
+      {{255, 255, 204}, {161, 218, 180}, {65, 182, 196}, {44, 127, 184}, {37, 52, 148}}};
+  double f = std::clamp(std::isfinite(fraction) ? fraction : 0.0, 0.0, 1.0) * static_cast<double>(stops.size() - 1);
+  std::size_t i = std::min(static_cast<std::size_t>(f), stops.size() - 2);
+  double t = f - static_cast<double>(i);
+  std::array<int, 3> rgb{};
+  for (std::size_t c = 0; c < 3; ++c) rgb[c] = static_cast<int>(std::lround(stops[i][c] + t * (stops[i + 1][c] - stops[i][c])));
+  return fmt::format("#{:02x}{:02x}{:02x}", rgb[0], rgb[1], rgb[2]);
+}
+
+std::string render_heat_map(const HeatMap& m) {
+  std::size_t columns = m.x_categories.size(), rows = m.y_categories.size();
+  double cell_h = rows ? std::min(kMaxCellHeight, 400.0 / static_cast<double>(rows)) : kMaxCellHeight;
+  double bottom = kTop + cell_h * static_cast<double>(rows);
+  double height = std::max(kMinHeight, bottom + kBottomMargin);
+  double cell_w = columns ? (kRight - kLeft) / static_cast<double>(columns) : 0.0;
+  AxisRange range = value_range(m);
+  auto fraction = [&](double v) { return (v - range.min) / (range.max - range.min); };
+  std::string id = escape_xml(m.id);
+  std::string out = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{0}\" class=\"plot heatmap\" viewBox=\"0 0 {1:.0f} {2:.0f}\" width=\"{1:.0f}\" "
+      "height=\"{2:.0f}\" font-family=\"Helvetica, Arial, sans-serif\" role=\"img\" aria-labelledby=\"{0}-title\">"
+      "<title id=\"{0}-title\">{3}</title><rect width=\"{1:.0f}\" height=\"{2:.0f}\" fill=\"#ffffff\"/>"
+      "<text x=\"{4:.1f}\" y=\"22\" font-size=\"16\" font-weight=\"bold\" fill=\"#111111\">{3}</text>"
+      "<text x=\"{4:.1f}\" y=\"40\" font-size=\"12\" fill=\"#333333\">{5}</text>",
+      id, kWidth, height, escape_xml(m.title), 20.0, escape_xml(m.subtitle));
+  bool write_values = cell_w >= kMinTextCellWidth && cell_h >= kMinTextCellHeight;
+  out += "<g font-size=\"11\" text-anchor=\"middle\">";
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < columns; ++c) {
+      double v = m.values.at(r).at(c);
+      double x = kLeft + cell_w * static_cast<double>(c), y = bottom - cell_h * static_cast<double>(r + 1);
+      bool has = std::isfinite(v);
+      out += fmt::format(
+          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" stroke=\"#ffffff\" data-row=\"{}\" "
+          "data-column=\"{}\"><title>{} = {}, {} = {}: {}</title></rect>",
+          x, y, cell_w, cell_h, has ? heat_colour(fraction(v)) : "#d6d6d6", r, c, escape_xml(m.y_label), escape_xml(m.y_categories[r]),
+          escape_xml(m.x_label), escape_xml(m.x_categories[c]), has ? fmt::format("{:.6g}", v) : std::string("no value"));
+      if (write_values)
+        out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"{}\">{}</text>", x + cell_w / 2.0, y + cell_h / 2.0 + 4.0,
+                           has ? text_colour(fraction(v)) : "#555555", has ? fmt::format("{:.3g}", v) : std::string("\u2013"));
+    }
+  out += "</g><g font-size=\"12\" fill=\"#222222\">";
+  for (std::size_t c = 0; c < columns; ++c)
+    out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>", kLeft + cell_w * (static_cast<double>(c) + 0.5),
+                       bottom + 18.0, short_label(m.x_categories[c]));
+  for (std::size_t r = 0; r < rows; ++r)
+    out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>", kLeft - 8.0,
+                       bottom - cell_h * (static_cast<double>(r) + 0.5) + 4.0, short_label(m.y_categories[r]));
+  out += "</g>";
+  out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"14\" text-anchor=\"middle\" fill=\"#111111\">{}</text>",
+                     (kLeft + kRight) / 2.0, bottom + 44.0, escape_xml(m.x_label));
+  out += fmt::format("<text x=\"20\" y=\"{:.1f}\" font-size=\"13\" fill=\"#111111\">{}</text>", kTop - 8.0,
+                     escape_xml(m.y_label));
+  // The colour bar: the scale from its minimum (bottom) to its maximum (top).
+  double bar_x = kRight + 24.0, bar_top = kTop, bar_bottom = std::max(bottom, kTop + 120.0), steps = 20.0;
+  for (int i = 0; i < static_cast<int>(steps); ++i) {
+    double y0 = bar_bottom - (bar_bottom - bar_top) * (i + 1) / steps;
+    out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"16\" height=\"{:.1f}\" fill=\"{}\"/>", bar_x, y0,
+                       (bar_bottom - bar_top) / steps + 0.5, heat_colour((i + 0.5) / steps));
+  }
+  out += fmt::format(
+      "<g font-size=\"11\" fill=\"#222222\"><text x=\"{0:.1f}\" y=\"{1:.1f}\">{2:.3g}</text><text x=\"{0:.1f}\" y=\"{3:.1f}\">{4:.3g}</text>"
+      "</g><text transform=\"translate({5:.1f} {6:.1f}) rotate(-90)\" font-size=\"12\" text-anchor=\"middle\" fill=\"#111111\">{7}</text>",
+      bar_x + 20.0, bar_top + 10.0, range.max, bar_bottom, range.min, bar_x + 62.0, (bar_top + bar_bottom) / 2.0,
+      escape_xml(m.value_label));
+  if (!m.note.empty())
+    out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"14\" text-anchor=\"middle\" fill=\"#8a4b00\">{}</text>",
+                       (kLeft + kRight) / 2.0, (kTop + bottom) / 2.0, escape_xml(m.note));
+  return out + "</svg>";
+}
+
+}  // namespace stancesweep::results::report
