@@ -69,7 +69,7 @@ OpenedReport open_in_chromium(const std::string& store, const std::string& folde
                  browser.evaluate("[...document.querySelectorAll('[id]')].map(e => e.id)"),
                  browser.evaluate("Object.fromEntries([...document.querySelectorAll('svg.plot')].map(s => [s.id, {"
                                   "width: s.getBoundingClientRect().width, height: s.getBoundingClientRect().height, "
-                                  "polylines: s.querySelectorAll('polyline').length}]))"),
+                                  "polylines: s.querySelectorAll('polyline').length, cells: s.querySelectorAll('rect[data-row]').length}]))"),
                  browser.evaluate(kPartialBanner),
                  browser.problems(),
                  browser.requested_urls()};
@@ -151,6 +151,40 @@ TEST(ReportInChromium, AStoreMadeByTheRunCommandRenders) {
   expect_clean_load(r);
   expect_ids(r, kPlotIds);
   expect_drawn_plots(r);
+}
+
+// The sensitivity example's axes (a dry run: the same plan, stand-in physics):
+// a panel of overall stability per combination of the axes not drawn, and the
+// heat maps, each laid out and drawn.
+TEST(ReportInChromium, TheSensitivityExampleShowsItsAxisFiguresAndHeatMaps) {
+  std::string folder = temp_dir("browser-sensitivity");
+  CommandResult run = run_stancesweep("run " + shell_quoted(source_path("examples/sensitivity.toml")) + " -o " +
+                                      shell_quoted(folder + "/sensitivity.h5") + " --dry-physics --threads 2");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  OpenedReport r = open_in_chromium(folder + "/sensitivity.h5", folder, "sensitivity");
+  expect_clean_load(r);
+  expect_ids(r, {"figure-overall", "figure-overall-heatmap", "figure-stability-heatmap"});
+  std::size_t overall_panels = 0, overall_maps = 0, stability_maps = 0;
+  for (const auto& [id, plot] : r.plots.items()) {
+    EXPECT_GT(plot["width"].get<double>(), 600.0) << id;
+    EXPECT_GT(plot["height"].get<double>(), 200.0) << id;
+    if (id.rfind("plot-overall-", 0) == 0) {
+      ++overall_panels;
+      EXPECT_GT(plot["polylines"].get<int>(), 0) << id;
+    }
+    if (id.rfind("heatmap-overall-", 0) == 0) {
+      ++overall_maps;
+      EXPECT_EQ(plot["cells"].get<int>(), 3 * 2) << id << ": levels x tendon";
+    }
+    if (id.rfind("heatmap-stability-", 0) == 0) {
+      ++stability_maps;
+      EXPECT_EQ(plot["cells"].get<int>(), 3 * 9) << id << ": levels x displacements";
+    }
+  }
+  EXPECT_EQ(overall_panels, 8u) << "contact stiffness x tendon x duration";
+  EXPECT_EQ(overall_maps, 8u) << "muscle model x contact stiffness x duration";
+  EXPECT_EQ(stability_maps, 16u) << "muscle model x contact stiffness x tendon x duration";
+  expect_drawn_screenshot(r);
 }
 
 }  // namespace
