@@ -95,6 +95,7 @@ std::string header_html(const Report& r) {
   for (const auto& [id, name] : std::vector<std::pair<std::string, std::string>>{{"store-status", "Status"},
                                                                                  {"figure-stability", "Stability"},
                                                                                  {"figure-stability-heatmap", "S heat maps"},
+                                                                                 {"figure-time-to-fall", "Time to fall"},
                                                                                  {"figure-overall", "Overall"},
                                                                                  {"figure-overall-heatmap", "Overall heat maps"},
                                                                                  {"figure-activations", "Activations"},

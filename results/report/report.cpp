@@ -135,6 +135,7 @@ Report build_report(const std::vector<const Store*>& stores, ReportOptions optio
   r.generator_version = std::move(options.generator_version);
   r.figures = {stability_figure(r.study),
                stability_heat_figure(axes),
+               time_to_fall_figure(r.study),
                overall_axis_figure(axes, r.axes),
                overall_heat_figure(axes, r.axes),
                activation_figure(r.study),

@@ -56,14 +56,13 @@ LinePlot target_plot(std::string id, std::string title, std::string y_label) {
   return plot;
 }
 
-LinePlot stability_panel(const StudyView& study, const std::string& muscle_model) {
+// A panel per muscle model of a per-task value against D, a curve per configuration.
+LinePlot per_task_panel(const StudyView& study, const std::string& muscle_model, const std::string& id_prefix,
+                        const std::function<double(const TaskRecord&)>& value) {
   LinePlot plot;
-  plot.id = "plot-stability-" + muscle_model;
-  plot.title = "Stability index vs displacement: " + muscle_model_name(muscle_model);
+  plot.id = id_prefix + muscle_model;
   plot.x_label = "platform displacement D (m), forward positive";
-  plot.y_label = "stability index S (dimensionless)";
   plot.legend_title = "target knee stiffness";
-  plot.y_range = AxisRange{0.0, 1.0};
   std::vector<const LevelRecord*> levels = levels_by_coactivation(study);
   for (std::size_t rank = 0; rank < levels.size(); ++rank) {
     const ConfigDefinition* config = study.config(muscle_model, levels[rank]->definition.level_id);
@@ -72,12 +71,20 @@ LinePlot stability_panel(const StudyView& study, const std::string& muscle_model
     PlotSeries s{config->config_id, level_label(levels[rank]->definition), shade(muscle_model_hue(muscle_model), darkness),
                  LineStyle::Solid};
     for (const TaskRecord* t : study.tasks_of(config->config_id)) {
-      s.points.push_back({t->definition.displacement_m, is_done(t->state) ? t->result.stability_index : kNotANumber});
+      s.points.push_back({t->definition.displacement_m, is_done(t->state) ? value(*t) : kNotANumber});
       s.task_ids.push_back(t->definition.task_id);
     }
     plot.series.push_back(std::move(s));
   }
   if (!any_value(plot.series)) plot.note = "no simulation of this muscle model is done yet";
+  return plot;
+}
+
+LinePlot stability_panel(const StudyView& study, const std::string& muscle_model) {
+  LinePlot plot = per_task_panel(study, muscle_model, "plot-stability-", [](const TaskRecord& t) { return t.result.stability_index; });
+  plot.title = "Stability index vs displacement: " + muscle_model_name(muscle_model);
+  plot.y_label = "stability index S (dimensionless)";
+  plot.y_range = AxisRange{0.0, 1.0};
   return plot;
 }
 
@@ -124,6 +131,25 @@ Figure stability_figure(const StudyView& study) {
           "S = 0 when the model falls during the perturbation, 1 - exp(-T^2) when it falls T seconds after it, 1 when it still "
           "stands at the end. One curve per configuration; darker curves have a higher target knee stiffness (more co-activation), "
           "the palest is the base level. Gaps are tasks not done (pending or failed).",
+          std::move(panels),
+          {}};
+}
+
+Figure time_to_fall_figure(const StudyView& study) {
+  std::vector<LinePlot> panels;
+  for (const std::string& model : study.muscle_models()) {
+    LinePlot plot = per_task_panel(study, model, "plot-time-to-fall-", [](const TaskRecord& t) {
+      return t.result.fell ? t.result.time_to_fall_s : kNotANumber;
+    });
+    plot.title = "Time to fall vs displacement: " + muscle_model_name(model);
+    plot.y_label = "time to fall T (s), after the platform stops";
+    plot.references.push_back({ReferenceLine::Axis::Horizontal, 0.0, "platform stops (T = 0)", "#777777", LineStyle::Dotted});
+    panels.push_back(std::move(plot));
+  }
+  return {"figure-time-to-fall", "Time to fall versus platform displacement",
+          "T, the first instant the COM's vertical projection leaves the base of support, counted from the moment the platform stops "
+          "(negative: a fall during the perturbation). Tasks still standing at the end have no T: the curve breaks there (their S is "
+          "1). One curve per configuration, darker for more co-activation.",
           std::move(panels),
           {}};
 }

@@ -25,6 +25,8 @@ inline constexpr double kActivationShown = 0.10;
 
 // S(D), a panel per muscle model, a curve per configuration, darker for higher co-activation.
 Figure stability_figure(const StudyView& study);
+// T(D) of the tasks that fell, a panel per muscle model, a curve per configuration.
+Figure time_to_fall_figure(const StudyView& study);
 // Activations of the muscles above kActivationShown at the highest level vs target stiffness.
 Figure activation_figure(const StudyView& study);
 // Mean tendon force of each flexor and extensor group vs target stiffness.

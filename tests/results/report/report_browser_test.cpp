@@ -22,7 +22,8 @@ namespace {
 using nlohmann::json;
 
 // The page's stable ids: a contract (docs/report.md).
-const std::vector<std::string> kPlotIds{"plot-stability-hill", "plot-stability-srs",   "plot-overall",    "plot-activations",
+const std::vector<std::string> kPlotIds{"plot-stability-hill", "plot-stability-srs",   "plot-time-to-fall-hill", "plot-time-to-fall-srs",
+                                        "plot-overall",    "plot-activations",
                                         "plot-group-forces",   "plot-joint-stiffness", "plot-balance-ap", "plot-balance-ml"};
 const std::vector<std::string> kSectionIds{
     "figure-stability", "figure-overall", "figure-activations", "figure-group-forces", "figure-joint-stiffness",
@@ -135,7 +136,7 @@ TEST(ReportInChromium, APartialSweepShowsItsBannerAboveTheFigures) {
   EXPECT_LT(r.banner["top"].get<double>(), r.banner["figure_top"].get<double>()) << "the banner comes before the figures";
   expect_clean_load(r);
   expect_ids(r, kPlotIds);
-  expect_drawn_plots(r, {"plot-stability-srs"});  // the plan runs every hill task first
+  expect_drawn_plots(r, {"plot-stability-srs", "plot-time-to-fall-srs"});  // the plan runs every hill task first
   expect_drawn_screenshot(r);
 }
 

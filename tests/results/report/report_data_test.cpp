@@ -253,6 +253,27 @@ void expect_balance_points(const RenderedReport& r) {
 TEST(ReportData, StabilityPointsAreTheStoredStabilityIndices) {
   expect_stability_points(complete_report());
 }
+// T of each task that fell, no value where it stands or is not done; a panel per muscle model.
+TEST(ReportData, TimeToFallPointsAreTheStoredTimesOfTheTasksThatFell) {
+  const RenderedReport& r = complete_report();
+  Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
+  std::size_t points = 0, with_value = 0;
+  for (const char* model : {"hill", "srs"}) {
+    const json& plot = r.data["plots"][std::string("plot-time-to-fall-") + model];
+    for (const json& s : plot["series"])
+      for (std::size_t i = 0; i < s["points"].size(); ++i, ++points) {
+        TaskRecord task = store.task(s["task_ids"][i].get<std::int64_t>());
+        bool fell = task.state.status == RowStatus::Done && task.result.fell;
+        expect_same(y_of(s["points"][i]), fell ? task.result.time_to_fall_s : kNotANumber, s["key"].get<std::string>());
+        with_value += fell;
+      }
+    expect_svg_draws_the_data(r, std::string("plot-time-to-fall-") + model);
+  }
+  EXPECT_EQ(points, store.definition().tasks.size());
+  EXPECT_GT(with_value, 0u) << "the fixture has tasks that fall";
+  EXPECT_LT(with_value, points) << "and tasks that stand";
+}
+
 TEST(ReportData, OverallPointsAreTheStoredOverallStability) {
   expect_overall_points(complete_report());
 }
