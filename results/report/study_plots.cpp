@@ -22,13 +22,6 @@ std::string muscle_model_name(const std::string& muscle_model) {
   return muscle_model;
 }
 
-// Short enough for a legend entry.
-std::string muscle_model_label(const std::string& muscle_model) {
-  if (muscle_model == "hill") return "Hill-type (hill)";
-  if (muscle_model == "srs") return "SRS springs (srs)";
-  return muscle_model;
-}
-
 // The base level first (least co-activation), then the targets ascending.
 std::vector<const LevelRecord*> levels_by_coactivation(const StudyView& study) {
   std::vector<const LevelRecord*> levels;
@@ -65,14 +58,13 @@ LinePlot target_plot(std::string id, std::string title, std::string y_label) {
   return plot;
 }
 
-LinePlot stability_panel(const StudyView& study, const std::string& muscle_model) {
+// A panel per muscle model of a per-task value against D, a curve per configuration.
+LinePlot per_task_panel(const StudyView& study, const std::string& muscle_model, const std::string& id_prefix,
+                        const std::function<double(const TaskRecord&)>& value) {
   LinePlot plot;
-  plot.id = "plot-stability-" + muscle_model;
-  plot.title = "Stability index vs displacement: " + muscle_model_name(muscle_model);
+  plot.id = id_prefix + muscle_model;
   plot.x_label = "platform displacement D (m), forward positive";
-  plot.y_label = "stability index S (dimensionless)";
   plot.legend_title = "target knee stiffness";
-  plot.y_range = AxisRange{0.0, 1.0};
   std::vector<const LevelRecord*> levels = levels_by_coactivation(study);
   for (std::size_t rank = 0; rank < levels.size(); ++rank) {
     const ConfigDefinition* config = study.config(muscle_model, levels[rank]->definition.level_id);
@@ -81,7 +73,7 @@ LinePlot stability_panel(const StudyView& study, const std::string& muscle_model
     PlotSeries s{config->config_id, level_label(levels[rank]->definition), shade(muscle_model_hue(muscle_model), darkness),
                  LineStyle::Solid};
     for (const TaskRecord* t : study.tasks_of(config->config_id)) {
-      s.points.push_back({t->definition.displacement_m, is_done(t->state) ? t->result.stability_index : kNotANumber});
+      s.points.push_back({t->definition.displacement_m, is_done(t->state) ? value(*t) : kNotANumber});
       s.task_ids.push_back(t->definition.task_id);
     }
     plot.series.push_back(std::move(s));
@@ -90,10 +82,12 @@ LinePlot stability_panel(const StudyView& study, const std::string& muscle_model
   return plot;
 }
 
-double overall_area_m(const StudyView& study, const std::string& muscle_model, const LevelRecord& level) {
-  const ConfigDefinition* config = study.config(muscle_model, level.definition.level_id);
-  const OverallRecord* overall = config ? study.overall_of(config->config_id) : nullptr;
-  return overall ? overall->stability.area_m : kNotANumber;
+LinePlot stability_panel(const StudyView& study, const std::string& muscle_model) {
+  LinePlot plot = per_task_panel(study, muscle_model, "plot-stability-", [](const TaskRecord& t) { return t.result.stability_index; });
+  plot.title = "Stability index vs displacement: " + muscle_model_name(muscle_model);
+  plot.y_label = "stability index S (dimensionless)";
+  plot.y_range = AxisRange{0.0, 1.0};
+  return plot;
 }
 
 // The level with the highest target whose optimisation is done; nullptr if none.
@@ -122,6 +116,12 @@ std::vector<std::size_t> muscle_indices(const StudyView& study, const std::vecto
 
 }  // namespace
 
+std::string muscle_model_label(const std::string& muscle_model) {
+  if (muscle_model == "hill") return "Hill-type (hill)";
+  if (muscle_model == "srs") return "SRS springs (srs)";
+  return muscle_model;
+}
+
 std::string level_label(const LevelDefinition& level) {
   return level.is_base ? std::string("base") : fmt::format("{} Nm/rad", level.target_stiffness_Nm_per_rad);
 }
@@ -133,28 +133,27 @@ Figure stability_figure(const StudyView& study) {
           "S = 0 when the model falls during the perturbation, 1 - exp(-T^2) when it falls T seconds after it, 1 when it still "
           "stands at the end. One curve per configuration; darker curves have a higher target knee stiffness (more co-activation), "
           "the palest is the base level. Gaps are tasks not done (pending or failed).",
-          std::move(panels)};
+          std::move(panels),
+          {}};
 }
 
-Figure overall_figure(const StudyView& study) {
-  LinePlot plot = target_plot("plot-overall", "Overall stability vs target knee stiffness", "overall stability (m): area under S(D)");
-  plot.legend_title = "muscle model";
-  std::vector<const LevelRecord*> levels = study.target_levels();
-  const LevelRecord* base = study.base_level();
+Figure time_to_fall_figure(const StudyView& study) {
+  std::vector<LinePlot> panels;
   for (const std::string& model : study.muscle_models()) {
-    PlotSeries style{model, muscle_model_label(model), muscle_model_colour(model), LineStyle::Solid};
-    plot.series.push_back(over_targets(style, levels, [&](const LevelRecord& l) { return overall_area_m(study, model, l); }));
-    double base_area_m = base ? overall_area_m(study, model, *base) : kNotANumber;
-    if (std::isfinite(base_area_m))
-      plot.references.push_back(
-          {ReferenceLine::Axis::Horizontal, base_area_m, model + " base level", muscle_model_colour(model), LineStyle::Dashed});
+    LinePlot plot = per_task_panel(study, model, "plot-time-to-fall-", [](const TaskRecord& t) {
+      return t.result.fell ? t.result.time_to_fall_s : kNotANumber;
+    });
+    plot.title = "Time to fall vs displacement: " + muscle_model_name(model);
+    plot.y_label = "time to fall T (s), after the platform stops";
+    plot.references.push_back({ReferenceLine::Axis::Horizontal, 0.0, "platform stops (T = 0)", "#777777", LineStyle::Dotted});
+    panels.push_back(std::move(plot));
   }
-  if (!any_value(plot.series) && plot.references.empty()) plot.note = "no configuration has all of its tasks done yet";
-  return {"figure-overall",
-          "Overall stability versus target knee stiffness",
-          "Area under S(D) over the displacement grid (trapezoid rule, D in metres), for configurations whose tasks are all done. "
-          "The base level (minimum activation, no stiffness target) is the dashed horizontal line of each muscle model.",
-          {plot}};
+  return {"figure-time-to-fall", "Time to fall versus platform displacement",
+          "T, the first instant the COM's vertical projection leaves the base of support, counted from the moment the platform stops "
+          "(negative: a fall during the perturbation). Tasks still standing at the end have no T: the curve breaks there (their S is "
+          "1). One curve per configuration, darker for more co-activation.",
+          std::move(panels),
+          {}};
 }
 
 Figure activation_figure(const StudyView& study) {
@@ -179,7 +178,8 @@ Figure activation_figure(const StudyView& study) {
           fmt::format("Optimised activation of every muscle whose activation exceeds {:g} % at the highest level done ({}), at each "
                       "target. Activations are held constant during the simulations.",
                       100 * kActivationShown, at),
-          {plot}};
+          {plot},
+          {}};
 }
 
 Figure group_force_figure(const StudyView& study, const MuscleGroupsInfo& groups) {
@@ -202,7 +202,8 @@ Figure group_force_figure(const StudyView& study, const MuscleGroupsInfo& groups
           "Mean tendon force at the initial posture of the muscles in each group (both legs), from the static optimisation. "
           "Groups come from the signs of the moment arms at the initial posture (see Muscle groups below); flexors solid, "
           "extensors dashed.",
-          {plot}};
+          {plot},
+          {}};
 }
 
 Figure joint_stiffness_figure(const StudyView& study) {
@@ -232,7 +233,8 @@ Figure joint_stiffness_figure(const StudyView& study) {
           "Achieved joint stiffness versus target knee stiffness",
           "Flexion stiffness k = -dtau/dq achieved by each optimised activation set, with fibre short-range stiffness (SRS, solid; the "
           "estimate the optimisation targets) and with Hill muscle stiffness (dashed). The dotted line marks the targets (y = x).",
-          {plot}};
+          {plot},
+          {}};
 }
 
 }  // namespace stancesweep::results::report
