@@ -1,6 +1,7 @@
 # The science: model import and assembly, muscles, rig, stiffness, optimisation,
 # simulation and metrics. Nothing here knows about files of results or threads.
 add_subdirectory(common)
+add_subdirectory(refine)
 add_subdirectory(model)
 add_subdirectory(multibody)
 add_subdirectory(forces)

@@ -1,0 +1,1 @@
+ss_add_test(test_core_displacement_refinement SOURCES displacement_refinement_test.cpp LIBS ss_refine)
