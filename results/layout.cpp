@@ -74,6 +74,7 @@ constexpr std::array kTaskColumns{
     integer("integrator_steps", R::Result),
     text("error", R::Result, kErrorBytes),
     integer("commit_count", R::Commit),
+    added(flag("refined", R::Plan)),
 };
 
 constexpr std::array kOverallColumns{
@@ -85,6 +86,13 @@ constexpr std::array kOverallColumns{
     real("overall_stability_forward", R::Derived),
     real("overall_stability_backward", R::Derived),
     real("overall_stability_normalized", R::Derived),
+    added(real("standing_margin_forward_m", R::Derived)),
+    added(real("standing_margin_backward_m", R::Derived)),
+    added(real("fall_margin_forward_m", R::Derived)),
+    added(real("fall_margin_backward_m", R::Derived)),
+    added(real("overall_stability_refined", R::Derived)),
+    added(integer("refinement_simulations", R::Derived)),
+    added(integer("nonzero_grid_points", R::Derived)),
 };
 
 const TableSpec kConfigs{"configs", kConfigColumns, "config_id"};

@@ -120,7 +120,12 @@ std::vector<OverallRecord> Store::overall() const {
   for (std::size_t row = 0; row < t.rows(); ++row)
     records.push_back({t.strings("config_id")[row],
                        {t.doubles("overall_stability")[row], t.doubles("overall_stability_forward")[row],
-                        t.doubles("overall_stability_backward")[row], t.doubles("overall_stability_normalized")[row]}});
+                        t.doubles("overall_stability_backward")[row], t.doubles("overall_stability_normalized")[row]},
+                       {t.doubles("standing_margin_forward_m")[row], t.doubles("standing_margin_backward_m")[row],
+                        t.doubles("fall_margin_forward_m")[row], t.doubles("fall_margin_backward_m")[row]},
+                       t.doubles("overall_stability_refined")[row],
+                       t.ints("refinement_simulations")[row],
+                       t.ints("nonzero_grid_points")[row]});
   return records;
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/common/input_error.h"
+#include "core/refine/displacement_refinement.h"
 
 namespace stancesweep::results {
 
@@ -80,7 +81,7 @@ StudyDefinition StoreContents::definition() const {
   for (std::size_t r = 0; r < configs.rows(); ++r)
     study.configs.push_back({configs.strings("config_id")[r], configs.strings("muscle_model")[r], configs.strings("level_id")[r]});
   for (std::size_t r = 0; r < tasks.rows(); ++r)
-    study.tasks.push_back({tasks.ints("task_id")[r], tasks.strings("config_id")[r], tasks.doubles("displacement")[r]});
+    study.tasks.push_back({tasks.ints("task_id")[r], tasks.strings("config_id")[r], tasks.doubles("displacement")[r], tasks.ints("refined")[r] != 0});
   study.muscle_names = muscle_names;
   study.keep_trajectories = keep_trajectories;
   study.trajectory_layout = trajectory_layout;
@@ -137,6 +138,7 @@ void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::strin
     std::size_t config = row_of(c.config_rows, task.config_id, path, "configuration");
     c.tasks.ints("task_id")[r] = task.task_id;
     c.tasks.doubles("displacement")[r] = task.displacement_m;
+    c.tasks.ints("refined")[r] = task.refined;
     for (std::string_view column : {"config_id", "muscle_model", "level_id"})
       c.tasks.strings(column)[r] = c.configs.strings(column)[config];
     c.tasks.doubles("target_knee_stiffness")[r] = c.configs.doubles("target_knee_stiffness")[config];
@@ -241,7 +243,7 @@ LevelRecord level_record(const StoreContents& c, std::size_t row) {
 TaskRecord task_record(const StoreContents& c, std::size_t row) {
   const Table& t = c.tasks;
   TaskRecord record;
-  record.definition = {t.ints("task_id")[row], t.strings("config_id")[row], t.doubles("displacement")[row]};
+  record.definition = {t.ints("task_id")[row], t.strings("config_id")[row], t.doubles("displacement")[row], t.ints("refined")[row] != 0};
   record.state = commit_state(t, row);
   TaskResult& r = record.result;
   r.task_id = record.definition.task_id;
@@ -257,20 +259,36 @@ TaskRecord task_record(const StoreContents& c, std::size_t row) {
 
 namespace {
 
-OverallStability overall_of(const StoreContents& c, std::size_t config_row) {
+// Every task of the configuration, or none while one is not done.
+std::vector<std::size_t> done_rows(const StoreContents& c, std::size_t config_row) {
   std::vector<std::size_t> rows = c.task_rows_of_config[config_row];
-  if (rows.empty()) return {};
   for (std::size_t row : rows)
     if (c.task_status(row) != RowStatus::Done) return {};
   const auto& displacement = c.tasks.doubles("displacement");
-  const auto& index = c.tasks.doubles("stability_index");
   std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) { return displacement[a] < displacement[b]; });
+  return rows;
+}
+
+bool refined(const StoreContents& c, std::size_t row) { return c.tasks.ints("refined")[row] != 0; }
+
+// The grid OS is over the user's displacements only, as without refinement.
+OverallStability overall_of(const StoreContents& c, const std::vector<std::size_t>& rows) {
   std::vector<double> d, s;
   for (std::size_t row : rows) {
-    d.push_back(displacement[row]);
-    s.push_back(index[row]);
+    if (refined(c, row)) continue;
+    d.push_back(c.tasks.doubles("displacement")[row]);
+    s.push_back(c.tasks.doubles("stability_index")[row]);
   }
+  if (d.empty()) return {};
   return overall_stability(d, s);
+}
+
+refine::Assessment refined_of(const StoreContents& c, const std::vector<std::size_t>& rows) {
+  std::vector<refine::Sample> samples;
+  for (std::size_t row : rows)
+    samples.push_back({c.tasks.doubles("displacement")[row], c.tasks.doubles("stability_index")[row], c.tasks.doubles("time_to_fall")[row],
+                       c.tasks.ints("fell")[row] != 0});
+  return refine::assess(samples);
 }
 
 // Assigns and reports whether the stored bits changed (NaN equals NaN).
@@ -283,13 +301,39 @@ bool assign_bits(double& stored, double value) {
 }  // namespace
 
 std::vector<std::size_t> refresh_overall(StoreContents& c, const std::vector<std::size_t>& config_rows) {
+  auto present = [&](std::string_view column) {
+    return std::find(c.absent_overall_columns.begin(), c.absent_overall_columns.end(), column) == c.absent_overall_columns.end();
+  };
   std::vector<std::size_t> changed;
   for (std::size_t row : config_rows) {
-    OverallStability o = overall_of(c, row);
-    bool differs = assign_bits(c.overall.doubles("overall_stability")[row], o.area_m);
-    differs |= assign_bits(c.overall.doubles("overall_stability_forward")[row], o.forward_m);
-    differs |= assign_bits(c.overall.doubles("overall_stability_backward")[row], o.backward_m);
-    differs |= assign_bits(c.overall.doubles("overall_stability_normalized")[row], o.normalized);
+    std::vector<std::size_t> tasks = done_rows(c, row);
+    OverallStability o = overall_of(c, tasks);
+    refine::Assessment r = refined_of(c, tasks);
+    std::int64_t added = 0, nonzero = 0;
+    for (std::size_t task : c.task_rows_of_config[row]) {
+      added += refined(c, task) ? 1 : 0;
+      nonzero += !refined(c, task) && c.task_status(task) == RowStatus::Done && c.tasks.doubles("stability_index")[task] > 0 ? 1 : 0;
+    }
+    bool differs = false;
+    auto put = [&](std::string_view column, double value) {
+      if (present(column)) differs |= assign_bits(c.overall.doubles(column)[row], value);
+    };
+    auto count = [&](std::string_view column, std::int64_t value) {
+      if (!present(column) || c.overall.ints(column)[row] == value) return;
+      c.overall.ints(column)[row] = value;
+      differs = true;
+    };
+    put("overall_stability", o.area_m);
+    put("overall_stability_forward", o.forward_m);
+    put("overall_stability_backward", o.backward_m);
+    put("overall_stability_normalized", o.normalized);
+    put("standing_margin_forward_m", r.forward.standing.value_m);
+    put("standing_margin_backward_m", r.backward.standing.value_m);
+    put("fall_margin_forward_m", r.forward.fall.value_m);
+    put("fall_margin_backward_m", r.backward.fall.value_m);
+    put("overall_stability_refined", r.overall_m);
+    count("refinement_simulations", added);
+    count("nonzero_grid_points", nonzero);
     if (differs) changed.push_back(row);
   }
   return changed;

@@ -26,6 +26,8 @@ struct StoreContents {
   std::unordered_map<std::int64_t, std::size_t> task_rows;
   std::unordered_map<std::string, std::size_t> level_rows, config_rows;
   std::vector<std::vector<std::size_t>> task_rows_of_config;  // by config row
+  // Optional derived columns the file lacks (written before they existed): they keep their fill.
+  std::vector<std::string> absent_overall_columns;
 
   // Builds the row indexes; InputError (naming `path`) on a duplicate id or a
   // configuration or task naming something that does not exist.

@@ -132,6 +132,9 @@ void read_tables(StoreFile& file, StoreContents& c) {
   c.levels = read_table(file, layout::levels(), row_count(file, layout::levels()));
   c.tasks = read_table(file, layout::tasks(), row_count(file, layout::tasks()));
   c.overall = read_table(file, layout::overall(), configs);
+  for (const layout::ColumnSpec& column : layout::overall().columns)
+    if (column.optional && !h5::has_object(file.root(), fmt::format("{}/{}", layout::overall().name, column.name)))
+      c.absent_overall_columns.emplace_back(column.name);
   require_statuses(file.path(), c.levels);
   require_statuses(file.path(), c.tasks);
   c.index_rows(file.path());

@@ -32,6 +32,7 @@ struct TaskDefinition {
   std::int64_t task_id = 0;  // unique; stable across extensions of the study
   std::string config_id;     // one of the configurations
   double displacement_m = 0.0;
+  bool refined = false;  // added by the refinement of the displacement axis, not on the user's grid
 };
 
 struct Provenance {
@@ -118,9 +119,21 @@ struct TaskRecord {
   TaskResult result;  // without the trajectory: Store::trajectory reads it
 };
 
+// Per direction, from every task of a configuration (grid and refinement; docs/method.md).
+struct StabilityMargins {
+  double standing_forward_m = kNotANumber;   // largest |D| seen standing, outwards from D = 0
+  double standing_backward_m = kNotANumber;
+  double fall_forward_m = kNotANumber;       // smallest |D| seen falling during the move
+  double fall_backward_m = kNotANumber;
+};
+
 struct OverallRecord {
   std::string config_id;
-  OverallStability stability;  // NaN unless every task of the configuration is done
+  OverallStability stability;  // over the user's grid; NaN unless every task of the configuration is done
+  StabilityMargins margins;    // NaN unless every task of the configuration is done
+  double refined_m = kNotANumber;  // trapezoid rule over every task, grid and refinement
+  std::int64_t refinement_simulations = 0;  // tasks the refinement added
+  std::int64_t nonzero_grid_points = 0;     // grid tasks done with S > 0
 };
 
 struct StageCounts {

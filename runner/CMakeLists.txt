@@ -13,8 +13,9 @@ target_link_libraries(ss_physics PUBLIC ss_spec PRIVATE ss_optimize ss_simulate 
 
 # Execution of a sweep on oneTBB (flow graph, one writer thread), resumption and progress.
 add_library(ss_execute STATIC execute/study_definition.cpp execute/work.cpp execute/result_writer.cpp execute/progress.cpp
-            execute/executor.cpp execute/tsan_handoff.cpp execute/interrupt.cpp execute/stored_study.cpp execute/simulation_json.cpp)
-target_link_libraries(ss_execute PUBLIC ss_spec ss_results TBB::tbb nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog fmt::fmt)
+            execute/executor.cpp execute/tsan_handoff.cpp execute/interrupt.cpp execute/stored_study.cpp execute/simulation_json.cpp
+            execute/refinement.cpp)
+target_link_libraries(ss_execute PUBLIC ss_spec ss_results ss_refine TBB::tbb nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog fmt::fmt)
 # A sweep across the ranks of an MPI job (OpenMPI, Debian libopenmpi-dev).
 add_library(ss_mpi STATIC execute/mpi_messages.cpp execute/mpi_run.cpp)
 target_link_libraries(ss_mpi PUBLIC ss_execute PRIVATE MPI::MPI_C TBB::tbb spdlog::spdlog)

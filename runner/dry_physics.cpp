@@ -16,6 +16,7 @@
 
 #include "core/common/input_error.h"
 #include "core/model/osim_reader.h"
+#include "runner/dry_profile.h"
 #include "runner/physics.h"
 #include "runner/spec/model_consistency.h"
 #include "runner/spec/spec_reader.h"
@@ -36,6 +37,7 @@ struct DrySettings {
   Microseconds task_cost{0};
   std::vector<std::string> failing_levels;
   std::vector<double> failing_displacements_m;
+  bool margin_profile = false;  // times to fall from runner/dry_profile.h instead of hashes
 };
 
 std::vector<std::string> comma_separated(const std::string& text) {
@@ -76,6 +78,10 @@ DrySettings settings_from_environment() {
   s.failing_levels = comma_separated(environment("STANCESWEEP_DRY_FAIL_LEVELS"));
   for (const std::string& d : comma_separated(environment("STANCESWEEP_DRY_FAIL_DISPLACEMENTS")))
     s.failing_displacements_m.push_back(environment_number("STANCESWEEP_DRY_FAIL_DISPLACEMENTS", d));
+  std::string profile = environment("STANCESWEEP_DRY_PROFILE");
+  if (!profile.empty() && profile != "margins")
+    throw InputError({"", 0, "STANCESWEEP_DRY_PROFILE"}, fmt::format("'{}' is not a profile; the one there is: margins", profile));
+  s.margin_profile = profile == "margins";
   return s;
 }
 
@@ -245,10 +251,16 @@ class DryPhysics final : public Physics {
   TaskOutcome task_outcome(const DryTiming& timing, std::uint64_t seed, double displacement_m) const {
     TaskOutcome out;
     out.ok = true;
-    // Falls before the end in about two runs of three; T <= 0 for some.
-    double time_to_fall_s = (1.5 * timing.t_end_s) * fraction(seed, 1) - 0.1 * timing.t_end_s;
-    out.fell = time_to_fall_s < timing.t_end_s;
-    out.time_to_fall_s = out.fell ? time_to_fall_s : timing.t_end_s;
+    if (settings_.margin_profile) {
+      dry_profile::Fall fall = dry_profile::outcome(displacement_m, timing.t_end_s);
+      out.fell = fall.fell;
+      out.time_to_fall_s = fall.time_to_fall_s;
+    } else {
+      // Falls before the end in about two runs of three; T <= 0 for some.
+      double time_to_fall_s = (1.5 * timing.t_end_s) * fraction(seed, 1) - 0.1 * timing.t_end_s;
+      out.fell = time_to_fall_s < timing.t_end_s;
+      out.time_to_fall_s = out.fell ? time_to_fall_s : timing.t_end_s;
+    }
     out.stability_index = stability_index(out.time_to_fall_s, out.fell);
     out.integrator_steps = 100 + static_cast<long>(10000 * fraction(seed, 2));
     if (keep_trajectories_) out.trajectory = trajectory(timing, seed, displacement_m, out.time_to_fall_s);

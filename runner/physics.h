@@ -76,7 +76,8 @@ class Physics {
 // Settings from the environment (docs/running.md): STANCESWEEP_DRY_LEVEL_COST_US and
 // STANCESWEEP_DRY_TASK_COST_US (wall-clock cost of each call, default 0),
 // STANCESWEEP_DRY_FAIL_LEVELS (comma-separated level ids that fail) and
-// STANCESWEEP_DRY_FAIL_DISPLACEMENTS (comma-separated displacements in m whose tasks fail).
+// STANCESWEEP_DRY_FAIL_DISPLACEMENTS (comma-separated displacements in m whose tasks fail),
+// STANCESWEEP_DRY_PROFILE=margins (times to fall from the closed form of runner/dry_profile.h).
 std::unique_ptr<Physics> make_dry_physics(const spec::SweepSpec& spec, const plan::Plan& plan);
 
 // The real physics (core/): model import, static optimisation, forward simulation.

@@ -100,7 +100,8 @@ Outcome outcome_of(const Sample& s) {
   return s.time_to_fall_s <= 0 ? Outcome::FallsDuringMove : Outcome::FallsAfterMove;
 }
 
-double on_lattice(double displacement_m) { return std::round(displacement_m / kLattice_m) * kLattice_m; }
+// Dividing the whole number of micrometres gives the double nearest the decimal (0.05, not 0.049999999999999996).
+double on_lattice(double displacement_m) { return std::round(displacement_m / kLattice_m) / (1.0 / kLattice_m); }
 
 Assessment assess(std::span<const Sample> samples) {
   Assessment a;

@@ -20,6 +20,7 @@
 #include "runner/cli/version.h"
 #include "runner/execute/executor.h"
 #include "runner/execute/interrupt.h"
+#include "runner/execute/refinement.h"
 #include "runner/execute/simulation_json.h"
 #include "runner/execute/stored_study.h"
 #include "runner/execute/study_definition.h"
@@ -80,13 +81,39 @@ int session_exit_code(const execute::SessionSummary& summary, const results::Sto
   return store.level_counts().failed + store.task_counts().failed > 0 ? kExitTasksFailed : kExitSuccess;
 }
 
-int run_session(results::Store& store, const plan::Plan& plan, const runner::Physics& physics, const execute::Work& work,
-                const spec::SweepSpec& spec, SessionRunner& how) {
-  std::unique_ptr<execute::ProgressReporter> progress = execute::make_progress_reporter(stderr);
-  execute::SessionSummary summary = run_work(how, spec, physics, plan, work, store, execute::interrupt_flag(), progress.get());
-  int code = session_exit_code(summary, store);
-  store.close();
-  return code;
+// Refinement rounds grow the study while it runs; shards and MPI jobs plan their work up front.
+void refuse_refinement_across_machines(const spec::SweepSpec& spec, const SessionRunner& how, bool shard) {
+  if (!spec.perturbation.refine.enabled || !(how.mpi || shard)) return;
+  throw InputError({spec.source_file, 0, "perturbation.refine"},
+                   fmt::format("refinement of the displacement axis runs on one machine only, not with {}: run without it, or set "
+                               "perturbation.refine = false for the sharded or MPI run",
+                               how.mpi ? "--mpi" : "--shard"));
+}
+
+// The session's work, then (with [perturbation] refine) rounds of refinement
+// tasks: each round extends the store by the points the committed results ask
+// for and runs them, until no configuration asks for more.
+int run_session(results::Store& store, plan::Plan plan, const runner::Physics& physics, execute::Work work, const spec::SweepSpec& spec,
+                SessionRunner& how, execute::Stages stages) {
+  const bool refine = spec.perturbation.refine.enabled && stages == execute::Stages::OptimisationAndSimulation;
+  for (int round = 0;; ++round) {
+    std::unique_ptr<execute::ProgressReporter> progress = execute::make_progress_reporter(stderr);
+    execute::SessionSummary summary = run_work(how, spec, physics, plan, work, store, execute::interrupt_flag(), progress.get());
+    std::vector<plan::RefinementPoint> points;
+    if (refine && !summary.interrupted) points = execute::next_refinement_round(plan, store, spec.perturbation.refine);
+    if (points.empty()) {
+      int code = session_exit_code(summary, store);
+      store.close();
+      return code;
+    }
+    plan = plan::with_refinement_points(plan, points);
+    std::string path = store.path();
+    results::StudyDefinition study = execute::make_study_definition(spec, plan, physics.layout(), stancesweep_version());
+    store.close();
+    store = results::Store::extend(path, study);
+    spdlog::info("refinement round {}: {} tasks added", round + 1, points.size());
+    work = execute::pending_work(plan, store, false, execute::Stages::OptimisationAndSimulation);
+  }
 }
 
 int resume_sweep(const ResumeOptions& o, SessionRunner& how);
@@ -102,6 +129,7 @@ int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& 
   std::optional<plan::ShardIndex> shard;
   if (!o.shard.empty()) shard = plan::parse_shard(o.shard, "--shard");
   spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
+  refuse_refinement_across_machines(spec, how, shard.has_value());
   refuse_existing_store(o.store_file);
   plan::Plan plan = plan::make_plan(spec);
   plan::Plan part = shard ? plan::shard_of(plan, *shard, "--shard") : plan;
@@ -109,7 +137,7 @@ int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& 
   std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
   results::StudyDefinition study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
   results::Store store = results::Store::create(o.store_file, study);
-  return run_session(store, part, *physics, execute::pending_work(part, store, false, stages), spec, how);
+  return run_session(store, part, *physics, execute::pending_work(part, store, false, stages), spec, how, stages);
 }
 
 // A shard's store holds part of the plan (docs/cluster.md): its session runs that part.
@@ -199,7 +227,10 @@ int resume_sweep(const ResumeOptions& o, SessionRunner& how) {
   results::Provenance stored = located(results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition().provenance);
   auto [spec, extends] = study_to_resume(o, stored);
   execute::require_same_model(spec, stored, o.store_file);
-  plan::Plan plan = plan::make_plan(spec);
+  refuse_refinement_across_machines(spec, how, false);
+  // The refinement tasks already in the store are part of its study.
+  plan::Plan plan = execute::with_stored_refinement(plan::make_plan(spec),
+                                                    results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition());
   std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
   results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
   results::Store store =
@@ -209,7 +240,7 @@ int resume_sweep(const ResumeOptions& o, SessionRunner& how) {
   execute::require_same_study(store.definition(), study, o.store_file);
   if (extends) spdlog::info("extended {} to {} levels and {} tasks", o.store_file, study.levels.size(), study.tasks.size());
   return run_session(store, part, *physics, execute::pending_work(part, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),
-                     spec, how);
+                     spec, how, execute::Stages::OptimisationAndSimulation);
 }
 
 const plan::Config& find_config_or_fail(const plan::Plan& plan, const std::string& config_id, const std::string& spec_file) {

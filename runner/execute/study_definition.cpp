@@ -42,7 +42,8 @@ results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, cons
   for (const plan::Level& level : plan.levels) study.levels.push_back({level.level_id, level.is_base, level.target_Nm_per_rad});
   for (const plan::Config& config : plan.configs)
     study.configs.push_back({config.config_id, spec::to_string(config.muscle_model), plan.levels[config.level].level_id});
-  for (const plan::Task& task : plan.tasks) study.tasks.push_back({task.task_id, plan.configs[task.config].config_id, task.displacement_m});
+  for (const plan::Task& task : plan.tasks)
+    study.tasks.push_back({task.task_id, plan.configs[task.config].config_id, task.displacement_m, task.refined});
   study.muscle_names = layout.muscle_names;
   study.keep_trajectories = spec.output.trajectories;
   study.trajectory_layout = stored_layout(layout);

@@ -103,6 +103,19 @@ Plan make_plan(const spec::SweepSpec& spec) {
   return plan;
 }
 
+Plan with_refinement_points(const Plan& plan, std::span<const RefinementPoint> points) {
+  Plan out = plan;
+  std::set<std::pair<std::size_t, std::string>> present;
+  for (const Task& t : plan.tasks) present.emplace(t.config, spec::axis_value_key(t.displacement_m));
+  for (const RefinementPoint& p : points)
+    if (present.emplace(p.config, spec::axis_value_key(p.displacement_m)).second)
+      out.tasks.push_back({task_id_for(plan.configs.at(p.config).config_id, p.displacement_m), p.config, p.displacement_m, true});
+  std::stable_sort(out.tasks.begin(), out.tasks.end(), [](const Task& a, const Task& b) {
+    return a.config != b.config ? a.config < b.config : a.displacement_m < b.displacement_m;
+  });
+  return out;
+}
+
 std::string axis_suffix(const std::vector<spec::SweptKey>& axes, const AxisChoice& choice, std::span<const spec::AxisStage> stages) {
   std::string suffix;
   for (std::size_t a = 0; a < axes.size(); ++a)

@@ -49,6 +49,7 @@ struct Task {
   std::int64_t task_id = 0;  // stable 63-bit hash of (config_id, displacement)
   std::size_t config = 0;    // index into Plan::configs
   double displacement_m = 0.0;
+  bool refined = false;      // added by the refinement of the displacement axis, not on the specification's grid
 };
 
 struct Plan {
@@ -66,6 +67,16 @@ struct Plan {
 // combinations. Tasks: configuration-major, displacements ascending.
 // Every combination is read (spec::spec_at): one the specification rejects is an InputError.
 Plan make_plan(const spec::SweepSpec& spec);
+
+// A displacement the refinement of a configuration's displacement axis adds.
+struct RefinementPoint {
+  std::size_t config = 0;  // index into Plan::configs
+  double displacement_m = 0.0;
+};
+// `plan` with the points as tasks (refined = true), still grouped by
+// configuration with displacements ascending; a point whose configuration
+// already has that displacement (at 1e-9) is left out.
+Plan with_refinement_points(const Plan& plan, std::span<const RefinementPoint> points);
 
 // The "-key=value" parts of the axes of the given stages, in key order.
 std::string axis_suffix(const std::vector<spec::SweptKey>& axes, const AxisChoice& choice, std::span<const spec::AxisStage> stages);

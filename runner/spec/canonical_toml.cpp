@@ -98,7 +98,11 @@ toml::table coactivation_table(const CoactivationSection& c) {
 }
 
 toml::table perturbation_table(const PerturbationSection& p) {
-  return toml::table{{"displacements_m", number_list(p.displacements_m)}, {"duration_s", p.duration_s}, {"profile", p.profile}};
+  toml::table t{{"displacements_m", number_list(p.displacements_m)}, {"duration_s", p.duration_s}, {"profile", p.profile}};
+  // Only when on, so the studies written before the key existed keep their canonical form (and SHA-256).
+  if (p.refine.enabled)
+    t.insert_or_assign("refine", toml::table{{"margin_tolerance_m", p.refine.margin_tolerance_m}, {"os_tolerance_m", p.refine.os_tolerance_m}});
+  return t;
 }
 
 toml::table simulation_table(const SimulationSection& s) {

@@ -184,6 +184,22 @@ CoactivationSection read_coactivation_section(Fields f) {
   return c;
 }
 
+// refine = true, or a table of tolerances that turns it on.
+static RefineSettings read_refine(Fields& f) {
+  RefineSettings r;
+  if (!f.has_table("refine")) {
+    r.enabled = f.boolean("refine", r.enabled);
+    return r;
+  }
+  Fields t = f.section("refine");
+  r.enabled = true;
+  // Below twice the 1e-6 m lattice of refinement points a bracket cannot shrink.
+  r.margin_tolerance_m = t.number("margin_tolerance_m", r.margin_tolerance_m, {"m", std::nullopt, 2e-6, 1.0});
+  r.os_tolerance_m = t.number("os_tolerance_m", r.os_tolerance_m, {"m", 0.0, std::nullopt, 1.0});
+  t.finish();
+  return r;
+}
+
 PerturbationSection read_perturbation_section(Fields f) {
   PerturbationSection p;
   auto displacements = f.axis("displacements_m", bound("perturbation.displacements_m"));
@@ -191,6 +207,7 @@ PerturbationSection read_perturbation_section(Fields f) {
   p.displacements_m = *displacements;
   p.duration_s = f.number("duration_s", p.duration_s, bound("perturbation.duration_s"));
   p.profile = f.choice("profile", p.profile, kPerturbationProfiles);
+  p.refine = read_refine(f);
   f.finish();
   return p;
 }

@@ -88,11 +88,21 @@ struct CoactivationSection {
   bool operator==(const CoactivationSection&) const = default;
 };
 
+// [perturbation] refine: adaptive refinement of the displacement axis (docs/method.md).
+struct RefineSettings {
+  bool enabled = false;
+  double margin_tolerance_m = 1e-3;  // bracket of each stability margin
+  double os_tolerance_m = 1e-4;      // estimated error of the refined overall stability
+
+  bool operator==(const RefineSettings&) const = default;
+};
+
 // [perturbation]
 struct PerturbationSection {
   std::vector<double> displacements_m;  // sorted, unique; forward positive
   double duration_s = 0.25;             // the platform moves during [-duration, 0]
   std::string profile = "quintic";      // s(u) = 10u^3 - 15u^4 + 6u^5
+  RefineSettings refine;
 
   bool operator==(const PerturbationSection&) const = default;
 };

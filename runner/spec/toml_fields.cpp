@@ -68,6 +68,7 @@ std::string Fields::dotted(std::string_view key) const {
 }
 
 bool Fields::has(std::string_view key) const { return table_ && table_->get(key); }
+bool Fields::has_table(std::string_view key) const { return has(key) && table_->get(key)->is_table(); }
 
 const toml::node* Fields::lookup(std::string_view key) {
   if (std::find(known_keys_.begin(), known_keys_.end(), key) == known_keys_.end()) known_keys_.emplace_back(key);

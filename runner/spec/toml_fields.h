@@ -60,6 +60,7 @@ class Fields {
   std::vector<Fields> section_list(std::string_view key);
 
   bool has(std::string_view key) const;
+  bool has_table(std::string_view key) const;
   // Rejects every key of the table that no read asked for.
   void finish() const;
 

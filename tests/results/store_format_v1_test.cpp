@@ -7,6 +7,7 @@
 // models/gait2354.osim; the CSV files are that build's `query --format csv` output.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -35,6 +36,24 @@ TEST(StoreFormatV1, OpensWithItsCountsAndProvenance) {
   EXPECT_EQ(store.task_counts().done, 8u);
   EXPECT_EQ(store.task_counts().failed, 4u);  // displacement 0.1 m failed by design
   EXPECT_TRUE(study.keep_trajectories);
+}
+
+// It predates the refinement columns: they read as their fills, the store stays healthy, and
+// a writer (which recomputes the overall rows) neither adds nor complains about them.
+TEST(StoreFormatV1, OpensWithoutTheRefinementColumns) {
+  std::string path = copy_of_v1_store("v1-refinement");
+  {
+    Store writer = Store::open(path, Store::Access::ReadWrite);
+    EXPECT_TRUE(writer.health_problems().empty());
+  }
+  Store store = Store::open(path, Store::Access::ReadOnly);
+  EXPECT_TRUE(store.health_problems().empty());
+  for (const TaskRecord& t : store.tasks()) EXPECT_FALSE(t.definition.refined);
+  for (const OverallRecord& o : store.overall()) {
+    EXPECT_TRUE(std::isnan(o.margins.standing_forward_m));
+    EXPECT_TRUE(std::isnan(o.refined_m));
+    EXPECT_EQ(o.refinement_simulations, 0);
+  }
 }
 
 TEST(StoreFormatV1, QueriesGiveTheTablesItWasWrittenWith) {

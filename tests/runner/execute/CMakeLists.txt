@@ -27,3 +27,4 @@ add_test(NAME test_execute_kill COMMAND ${PROJECT_SOURCE_DIR}/tools/kill_test.sh
 set_tests_properties(test_execute_kill PROPERTIES LABELS slow TIMEOUT 900
                      ENVIRONMENT "STANCESWEEP_DRY_LEVEL_COST_US=400000;STANCESWEEP_DRY_TASK_COST_US=40000")
 ss_add_test(test_execute_axes SOURCES axes_execute_test.cpp LIBS ss_execute ss_physics ss_execute_test_fixture fmt::fmt LABELS concurrency)
+ss_add_test(test_execute_refine_cli SOURCES refine_cli_test.cpp LIBS ss_execute_test_fixture ss_spec fmt::fmt LABELS concurrency)

@@ -46,6 +46,21 @@ TEST(Examples, ThesisIsTheProtocolOfMethodSections5To7) {
   EXPECT_EQ(p.tasks.size(), 714u);
 }
 
+// The thesis study with refinement on, and nothing else changed; thesis.toml keeps it off.
+TEST(Examples, ThesisRefinedIsTheThesisWithRefinement) {
+  SweepSpec refined = read_example("thesis-refined.toml");
+  SweepSpec thesis = read_example("thesis.toml");
+  EXPECT_FALSE(thesis.perturbation.refine.enabled);
+  EXPECT_TRUE(refined.perturbation.refine.enabled);
+  EXPECT_EQ(refined.perturbation.refine.margin_tolerance_m, 1e-3);
+  EXPECT_EQ(refined.perturbation.refine.os_tolerance_m, 1e-4);
+  refined.perturbation.refine = thesis.perturbation.refine;
+  EXPECT_EQ(refined.perturbation, thesis.perturbation);
+  EXPECT_EQ(refined.simulation, thesis.simulation);
+  EXPECT_EQ(refined.coactivation, thesis.coactivation);
+  EXPECT_EQ(plan::make_plan(refined).tasks.size(), 714u);
+}
+
 TEST(Examples, SensitivityIsTheQuickStudyOverContactTendonAndDuration) {
   SweepSpec spec = read_example("sensitivity.toml");
   ASSERT_EQ(spec.axes.size(), 3u);
@@ -62,7 +77,7 @@ TEST(Examples, SensitivityIsTheQuickStudyOverContactTendonAndDuration) {
 }
 
 TEST(Examples, NameTheBundledModelRelativeToTheirFolder) {
-  for (const char* name : {"quick.toml", "thesis.toml", "sensitivity.toml"}) {
+  for (const char* name : {"quick.toml", "thesis.toml", "thesis-refined.toml", "sensitivity.toml"}) {
     std::string text = test::read_text(test::source_path(std::string("examples/") + name));
     EXPECT_NE(text.find("file = \"../models/gait2354.osim\""), std::string::npos) << name;
   }
