@@ -59,6 +59,12 @@ constexpr std::string_view kTargetText = "the level's target flexion stiffness o
 constexpr std::string_view kErrorText = "why the row failed; empty when done";
 constexpr std::string_view kCommitCountText = "times this row's result was committed (timing data); 1 after a normal run";
 
+// A column that came after stores without it were written: they open with its fill.
+ColumnSpec added(ColumnSpec c) {
+  c.optional = true;
+  return c;
+}
+
 // Format 1 had no target_joint: such a store reads it as empty.
 ColumnSpec joint() {
   ColumnSpec c = text(kTargetJoint, R::Plan, kJointBytes, kJointText);
@@ -103,6 +109,7 @@ std::vector<ColumnSpec> task_columns() {
   c.push_back(integer("integrator_steps", R::Result, "integrator steps taken"));
   c.push_back(text("error", R::Result, kErrorBytes, kErrorText));
   c.push_back(integer("commit_count", R::Commit, kCommitCountText));
+  c.push_back(added(flag("refined", R::Plan, "1 for a displacement the refinement added (docs/running.md, Refinement), 0 for the grid's")));
   return c;
 }
 
@@ -115,7 +122,14 @@ std::vector<ColumnSpec> overall_columns() {
           real("overall_stability", R::Derived, "m", "area under S(D) over the displacement grid (method.md 6)"),
           real("overall_stability_forward", R::Derived, "m", "the part over D >= 0"),
           real("overall_stability_backward", R::Derived, "m", "the part over D <= 0"),
-          real("overall_stability_normalized", R::Derived, "", "area over the grid's width (mean S)")};
+          real("overall_stability_normalized", R::Derived, "", "area over the grid's width (mean S)"),
+          added(real("standing_margin_forward_m", R::Derived, "m", "largest forward |D| that stands to t_end (refinement; NaN without)")),
+          added(real("standing_margin_backward_m", R::Derived, "m", "largest backward |D| that stands to t_end (refinement; NaN without)")),
+          added(real("fall_margin_forward_m", R::Derived, "m", "smallest forward |D| that falls during the move (refinement; NaN without)")),
+          added(real("fall_margin_backward_m", R::Derived, "m", "smallest backward |D| that falls during the move (refinement; NaN without)")),
+          added(real("overall_stability_refined", R::Derived, "m", "area under S(D) over grid and refinement points (NaN without refinement)")),
+          added(integer("refinement_simulations", R::Derived, "simulations the refinement added to this configuration")),
+          added(integer("nonzero_grid_points", R::Derived, "displacements of the user's grid with S > 0"))};
 }
 
 const std::vector<ColumnSpec> kConfigColumns = config_columns();
