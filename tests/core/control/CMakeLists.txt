@@ -1,0 +1,1 @@
+ss_add_test(test_control SOURCES delay_stability_test.cpp delayed_pendulum_test.cpp LIBS ss_control)
