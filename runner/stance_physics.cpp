@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
+#include "core/control/delay.h"
 #include "core/model/osim_reader.h"
 #include "core/rig/posture.h"
 #include "core/stiffness/quasi_static_muscle.h"
@@ -61,6 +62,18 @@ stiffness::MuscleStiffness stiffness_estimate(spec::StiffnessEstimate s) {
   throw std::invalid_argument("not a stiffness estimate");
 }
 
+control::FeedbackSettings feedback_settings(const spec::ControlSection& c) {
+  control::FeedbackSettings s;
+  switch (c.kind) {
+    case spec::ControlKind::None: s.kind = control::ControlKind::None; break;
+    case spec::ControlKind::StretchReflex: s.kind = control::ControlKind::StretchReflex; break;
+  }
+  s.delay_s = c.delay_s;
+  s.length_gain = c.length_gain;
+  s.velocity_gain = c.velocity_gain;
+  return s;
+}
+
 std::vector<spec::MuscleModel> models_used(const plan::Plan& plan) {
   std::vector<spec::MuscleModel> models;
   for (const plan::Config& c : plan.configs)
@@ -86,6 +99,7 @@ simulate::StanceModelSettings stance_settings(const spec::SweepSpec& spec, const
   s.muscles.kind = muscle_kind(muscle_model);
   s.muscles.compliant_tendon = spec.muscles.tendon == spec::TendonMode::Compliant;
   s.muscles.activation_dynamics = spec.muscles.activation_dynamics;
+  s.muscles.feedback = feedback_settings(spec.control);
   s.perturbation_duration_s = spec.perturbation.duration_s;
   s.posture = posture;
   s.locked_coordinates = model::coordinates_no_muscle_spans(model);
@@ -112,6 +126,8 @@ simulate::IntegrationSettings integration_settings_of(const spec::SweepSpec& spe
   s.integrator = spec.simulation.integrator;
   s.accuracy = spec.simulation.accuracy;
   s.max_step_s = spec.simulation.max_step_s;
+  // Steps shorter than the delay keep every delayed value an interpolation (core/control/delay.h).
+  if (spec.control.kind != spec::ControlKind::None) s.max_step_s = control::max_step_for_delay(s.max_step_s, spec.control.delay_s);
   s.t_end_s = spec.simulation.t_end_s;
   s.output_rate_Hz = spec.simulation.output_rate_Hz;
   s.wall_clock_limit_s = spec.simulation.wall_clock_limit_s;

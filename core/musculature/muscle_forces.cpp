@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/control/delay.h"
+
 namespace stancesweep::musculature {
 
 using namespace SimTK;
@@ -19,7 +21,14 @@ MuscleForces::MuscleForces(const multibody::ModelSystem& system, MuscleForceSett
     : system_(system),
       settings_(settings),
       paths_(path::compile_paths(system)),
-      subsystem_(const_cast<multibody::ModelSystem&>(system).forces().getMySubsystemIndex()) {}
+      subsystem_(const_cast<multibody::ModelSystem&>(system).forces().getMySubsystemIndex()) {
+  if (has_reflex()) {
+    SimTK::Subsystem& forces = const_cast<multibody::ModelSystem&>(system).forces();
+    const Measure_<Vector> signals = control::state_signal(
+        forces, 2 * muscle_count(), Stage::Velocity, [this](const State& s, Vector& out) { fiber_signals(s, out); });
+    delayed_signals_ = control::delayed(forces, signals, settings_.feedback.delay_s);
+  }
+}
 
 void MuscleForces::realizeTopology(State& state) const {
   const int n = muscle_count();
@@ -34,7 +43,42 @@ void MuscleForces::realizeTopology(State& state) const {
     fibers_ = state.allocateZ(subsystem_, fibers);
   }
   if (has_activation_states()) activation_states_ = state.allocateZ(subsystem_, defaults);
+  if (has_reflex())
+    reflex_reference_ = state.allocateDiscreteVariable(subsystem_, Stage::Dynamics, new Value<Vector>(Vector(2 * n, 0.0)));
 }
+
+void MuscleForces::fiber_signals(const State& state, Vector& out) const {
+  const int n = muscle_count();
+  // Without the feedback: the signal is also evaluated while the delay's own
+  // history is being started, and no excitation is needed for lengths and rates.
+  const Inputs in = inputs(state, false);
+  const multibody::BodySnapshot bodies(system_.matter(), state, true);
+  path::WrappedPath g;
+  for (int m = 0; m < n; ++m) {
+    paths_[m].geometry_into(state, bodies, g);
+    const MuscleOutput o = compute(state, in, bodies, m, g, nullptr, nullptr);
+    const double l_opt = system_.model().muscles[m].thelen.optimal_fiber_length;
+    out[m] = o.hill.fiber_length_m / l_opt;
+    out[n + m] = o.hill.fiber_velocity_m_per_s / l_opt;
+  }
+}
+
+void MuscleForces::set_reflex_reference(State& state) const {
+  if (!has_reflex()) return;
+  Vector signals(2 * muscle_count());
+  fiber_signals(state, signals);
+  Value<Vector>::updDowncast(state.updDiscreteVariable(subsystem_, reflex_reference_)).upd() = signals;
+}
+
+double MuscleForces::excitation(const Inputs& in, int m) const {
+  const double set = (*in.held_activations)[m];
+  if (!in.delayed) return set;
+  const int rate = muscle_count() + m;
+  return control::stretch_reflex_excitation(settings_.feedback, set, (*in.delayed)[m] - (*in.reference)[m],
+                                            (*in.delayed)[rate] - (*in.reference)[rate]);
+}
+
+double MuscleForces::excitation(const State& state, int muscle) const { return excitation(inputs(state), muscle); }
 
 void MuscleForces::set_activations(State& state, const std::vector<double>& activations) const {
   check_size(activations.size(), muscle_count(), "set_activations");
@@ -66,10 +110,15 @@ void MuscleForces::set_srs_springs(State& state, const std::vector<muscle::SrsSp
   Value<Springs>::updDowncast(state.updDiscreteVariable(subsystem_, springs_)).upd() = springs;
 }
 
-MuscleForces::Inputs MuscleForces::inputs(const State& state) const {
-  return {&Value<Vector>::downcast(state.getDiscreteVariable(subsystem_, activations_)).get(),
-          &Value<Springs>::downcast(state.getDiscreteVariable(subsystem_, springs_)).get(),
-          has_fiber_states() || has_activation_states() ? &state.getZ(subsystem_) : nullptr};
+MuscleForces::Inputs MuscleForces::inputs(const State& state, bool with_feedback) const {
+  Inputs in{&Value<Vector>::downcast(state.getDiscreteVariable(subsystem_, activations_)).get(),
+            &Value<Springs>::downcast(state.getDiscreteVariable(subsystem_, springs_)).get(),
+            has_fiber_states() || has_activation_states() ? &state.getZ(subsystem_) : nullptr};
+  if (with_feedback && has_reflex()) {
+    in.delayed = &delayed_signals_.getValue(state);
+    in.reference = &Value<Vector>::downcast(state.getDiscreteVariable(subsystem_, reflex_reference_)).get();
+  }
+  return in;
 }
 
 MuscleOutput MuscleForces::compute(const State& state, const Inputs& in, const multibody::BodySnapshot& bodies, int m,
@@ -83,7 +132,7 @@ MuscleOutput MuscleForces::compute(const State& state, const Inputs& in, const m
     return out;
   }
   const double a = has_activation_states() ? (*in.z)[activation_states_ + m] : (*in.held_activations)[m];
-  if (activation_rate) *activation_rate = muscle::activation_rate_per_s(muscle.thelen, a, (*in.held_activations)[m]);
+  if (activation_rate) *activation_rate = muscle::activation_rate_per_s(muscle.thelen, a, excitation(in, m));
   out.hill = has_fiber_states() ? muscle::compliant_tendon_state(muscle.thelen, a, out.length_m,
                                                                  out.lengthening_speed_m_per_s, (*in.z)[fibers_ + m])
                                 : muscle::rigid_tendon_state(muscle.thelen, a, out.length_m, out.lengthening_speed_m_per_s);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/common/simbody.h"
+#include "core/control/feedback.h"
 #include "core/muscle/srs.h"
 #include "core/muscle/thelen2003.h"
 #include "core/multibody/model_system.h"
@@ -24,6 +25,9 @@ struct MuscleForceSettings {
   MuscleKind kind = MuscleKind::Hill;
   bool compliant_tendon = true;      // Hill only: false = rigid tendon
   bool activation_dynamics = false;  // Hill only: false = activations held at their set values
+  // Hill only: delayed feedback on the set activations. When on, activation
+  // dynamics are on too: the set activations plus the feedback are excitations.
+  control::FeedbackSettings feedback;
 };
 
 // What one muscle does at a state (realized to Velocity).
@@ -53,6 +57,17 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
 
   MuscleOutput output(const SimTK::State& state, int muscle) const;
 
+  // With a stretch reflex: records each fibre's normalised length and rate at
+  // `state` (realized to Velocity) as the baseline the reflex responds to
+  // departures from (the rate's is the fibre equilibrium's numerical residual,
+  // the state being at rest); call it on the initial state. Does nothing
+  // without a reflex.
+  void set_reflex_reference(SimTK::State& state) const;
+  // A muscle's excitation at a state (realized to Time): the held value, or
+  // with feedback the set activation plus the delayed feedback, clamped.
+  double excitation(const SimTK::State& state, int muscle) const;
+  bool has_feedback() const { return has_reflex(); }
+
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>& particle_forces, SimTK::Vector& mobility_forces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
@@ -64,14 +79,24 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector* held_activations;        // set activations (excitations with activation dynamics)
     const std::vector<muscle::SrsSpring>* springs;
     const SimTK::Vector* z;                       // this element's continuous states, or null
+    const SimTK::Vector* delayed = nullptr;       // stretch reflex: the delayed fibre signals
+    const SimTK::Vector* reference = nullptr;     // stretch reflex: the signals' baseline (set_reflex_reference)
   };
-  Inputs inputs(const SimTK::State& state) const;
+  Inputs inputs(const SimTK::State& state, bool with_feedback = true) const;
   // Tension and, for states with derivatives, the fibre and activation rates.
   MuscleOutput compute(const SimTK::State& state, const Inputs& in, const multibody::BodySnapshot& bodies, int muscle,
                        const path::WrappedPath& g, double* fiber_rate, double* activation_rate) const;
   double held_activation(const SimTK::State& state, int muscle) const;
+  double excitation(const Inputs& in, int muscle) const;
+  // The reflex's sensed signals: normalised fibre lengths, then their rates (1/s).
+  void fiber_signals(const SimTK::State& state, SimTK::Vector& out) const;
   bool has_fiber_states() const { return settings_.kind == MuscleKind::Hill && settings_.compliant_tendon; }
-  bool has_activation_states() const { return settings_.kind == MuscleKind::Hill && settings_.activation_dynamics; }
+  bool has_reflex() const {
+    return settings_.kind == MuscleKind::Hill && settings_.feedback.kind == control::ControlKind::StretchReflex;
+  }
+  bool has_activation_states() const {
+    return settings_.kind == MuscleKind::Hill && (settings_.activation_dynamics || settings_.feedback.on());
+  }
 
   const multibody::ModelSystem& system_;
   MuscleForceSettings settings_;
@@ -79,7 +104,8 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
   SimTK::SubsystemIndex subsystem_;
   // Assigned once while the topology is realized, before any simulation starts.
   mutable SimTK::ZIndex fibers_, activation_states_;
-  mutable SimTK::DiscreteVariableIndex activations_, springs_;
+  mutable SimTK::DiscreteVariableIndex activations_, springs_, reflex_reference_;
+  SimTK::Measure_<SimTK::Vector>::Delay delayed_signals_;  // stretch reflex only
 };
 
 // Adds the muscles to a ModelSystem whose topology is not realized yet; the

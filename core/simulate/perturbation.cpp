@@ -147,6 +147,10 @@ State initial_state(const StanceModel& model, const InitialConditions& ic, doubl
   ms.system().realize(s, Stage::Time);
   ms.system().prescribe(s);
   ms.system().realize(s, Stage::Velocity);
+  if (model.muscles().has_feedback()) {  // the stretch reflex starts from this state's fibre lengths
+    model.muscles().set_reflex_reference(s);
+    ms.system().realize(s, Stage::Velocity);
+  }
   return s;
 }
 

@@ -185,6 +185,12 @@ toml::table spec_to_table(const SweepSpec& spec) {
                      {"perturbation", perturbation_table(spec.perturbation)},
                      {"simulation", simulation_table(spec.simulation)},
                      {"output", toml::table{{"trajectories", spec.output.trajectories}, {"muscle_forces", spec.output.muscle_forces}}}};
+  // Only when set: a specification without feedback keeps its identity (SHA-256).
+  if (spec.control != ControlSection{})
+    t.insert_or_assign("control", toml::table{{"kind", to_string(spec.control.kind)},
+                                              {"delay_s", spec.control.delay_s},
+                                              {"length_gain", spec.control.length_gain},
+                                              {"velocity_gain", spec.control.velocity_gain}});
   for (const SweptKey& axis : spec.axes) put_axis_values(t, axis);
   return t;
 }

@@ -223,6 +223,9 @@ const std::vector<KeyBound>& table() {
       {"coactivation.activation_exponent", from(1.0, 100.0, ""), "a convex objective that double precision can evaluate"},
       {"coactivation.reserve_penalty", from(1e-6, 1e12, ""), kSolver},
       {"coactivation.tolerance", from(1e-14, 1.0, ""), kSolver},
+      {"control.delay_s", from(1e-3, 1.0, "s"), "from the fastest spinal reflex to the slowest voluntary response"},
+      {"control.length_gain", from(0.0, 1e4, ""), "an excitation in [0, 1] saturates far below it"},
+      {"control.velocity_gain", from(0.0, 1e4, "s"), "an excitation in [0, 1] saturates far below it"},
   };
   return bounds;
 }

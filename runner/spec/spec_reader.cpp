@@ -42,7 +42,7 @@ void read_sections(const toml::table& root_table, const std::string& display_nam
   Fields root(&root_table, "", display_name);
   Fields model = root.section("model"), rig = root.section("rig"), muscles = root.section("muscles");
   Fields coactivation = root.section("coactivation"), perturbation = root.section("perturbation");
-  Fields simulation = root.section("simulation"), output = root.section("output");
+  Fields simulation = root.section("simulation"), output = root.section("output"), control = root.section("control");
   // Unknown sections first: a misspelt [perturbaton] explains its missing keys.
   root.finish();
   spec.model = read_model_section(model, spec_folder(display_name));
@@ -51,6 +51,7 @@ void read_sections(const toml::table& root_table, const std::string& display_nam
   spec.coactivation = read_coactivation_section(coactivation);
   spec.perturbation = read_perturbation_section(perturbation);
   spec.simulation = read_simulation_section(simulation);
+  spec.control = read_control_section(control);
   spec.output = read_output_section(output);
 }
 

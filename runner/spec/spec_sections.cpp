@@ -210,6 +210,16 @@ SimulationSection read_simulation_section(Fields f) {
   return s;
 }
 
+ControlSection read_control_section(Fields f) {
+  ControlSection c;
+  c.kind = enum_choice(f, "kind", c.kind, kControlKinds);
+  c.delay_s = f.number("delay_s", c.delay_s, bound("control.delay_s"));
+  c.length_gain = f.number("length_gain", c.length_gain, bound("control.length_gain"));
+  c.velocity_gain = f.number("velocity_gain", c.velocity_gain, bound("control.velocity_gain"));
+  f.finish();
+  return c;
+}
+
 OutputSection read_output_section(Fields f) {
   OutputSection o;
   o.trajectories = f.boolean("trajectories", o.trajectories);

@@ -14,6 +14,7 @@ MusclesSection read_muscles_section(Fields muscles);
 CoactivationSection read_coactivation_section(Fields coactivation);
 PerturbationSection read_perturbation_section(Fields perturbation);
 SimulationSection read_simulation_section(Fields simulation);
+ControlSection read_control_section(Fields control);
 OutputSection read_output_section(Fields output);
 
 }  // namespace stancesweep::spec

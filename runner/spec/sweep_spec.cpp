@@ -30,6 +30,14 @@ const char* to_string(StiffnessEstimate s) {
   throw std::invalid_argument("to_string: not a StiffnessEstimate");
 }
 
+const char* to_string(ControlKind c) {
+  switch (c) {
+    case ControlKind::None: return "none";
+    case ControlKind::StretchReflex: return "stretch-reflex";
+  }
+  throw std::invalid_argument("to_string: not a ControlKind");
+}
+
 const char* to_string(AxisStage s) {
   switch (s) {
     case AxisStage::Task: return "task";

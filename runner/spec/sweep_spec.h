@@ -18,15 +18,18 @@ namespace stancesweep::spec {
 enum class MuscleModel { Hill, Srs };
 enum class TendonMode { Compliant, Rigid };
 enum class StiffnessEstimate { Srs, Hill };
+enum class ControlKind { None, StretchReflex };
 
 const char* to_string(MuscleModel m);  // "hill", "srs"
 const char* to_string(TendonMode t);   // "compliant", "rigid"
 const char* to_string(StiffnessEstimate s);
+const char* to_string(ControlKind c);   // "none", "stretch-reflex"
 
 // Every value each choice accepts, in the order messages and docs list them.
 inline constexpr std::array kMuscleModels{MuscleModel::Hill, MuscleModel::Srs};
 inline constexpr std::array kTendonModes{TendonMode::Compliant, TendonMode::Rigid};
 inline constexpr std::array kStiffnessEstimates{StiffnessEstimate::Srs, StiffnessEstimate::Hill};
+inline constexpr std::array kControlKinds{ControlKind::None, ControlKind::StretchReflex};
 inline constexpr std::array<const char*, 2> kPostures{"stance", "model-default"};
 // [model] com_over_bos: how the COM is put over the base of support's centroid.
 inline constexpr std::array<const char*, 2> kComOverBos{"ankle", "none"};
@@ -109,6 +112,16 @@ struct SimulationSection {
   bool operator==(const SimulationSection&) const = default;
 };
 
+// [control]: delayed feedback on the Hill muscles (docs/feedback.md).
+struct ControlSection {
+  ControlKind kind = ControlKind::None;  // none: activations held (the study's intrinsic stability)
+  double delay_s = 0.1;                  // sensed signals are this much old
+  double length_gain = 0.0;              // stretch reflex: excitation per optimal fibre length of stretch
+  double velocity_gain = 0.0;            // stretch reflex: excitation per optimal fibre length per second (s)
+
+  bool operator==(const ControlSection&) const = default;
+};
+
 // [output]
 struct OutputSection {
   bool trajectories = true;   // keep per-task trajectories
@@ -151,6 +164,7 @@ struct SweepSpec {
   CoactivationSection coactivation;
   PerturbationSection perturbation;
   SimulationSection simulation;
+  ControlSection control;
   OutputSection output;
   // The generic axes, sorted by key. The sections above hold each axis' first value;
   // spec_at (runner/spec/spec_reader.h) gives the specification at any combination.

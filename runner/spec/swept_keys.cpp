@@ -38,6 +38,8 @@ const std::set<std::string, std::less<>>& scalar_keys() {
     collect_scalar_keys(spec_to_table(SweepSpec{}), "", k);
     k.erase("model.file");  // one study, one model (its SHA-256 is the store's)
     k.insert("coactivation.min_activation");  // optional: absent from the defaults
+    // [control] is absent from a specification without feedback (canonical_toml.cpp).
+    for (const char* key : {"control.kind", "control.delay_s", "control.length_gain", "control.velocity_gain"}) k.insert(key);
     return k;
   }();
   return keys;

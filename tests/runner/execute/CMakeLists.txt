@@ -27,3 +27,6 @@ add_test(NAME test_execute_kill COMMAND ${PROJECT_SOURCE_DIR}/tools/kill_test.sh
 set_tests_properties(test_execute_kill PROPERTIES LABELS slow TIMEOUT 900
                      ENVIRONMENT "STANCESWEEP_DRY_LEVEL_COST_US=400000;STANCESWEEP_DRY_TASK_COST_US=40000")
 ss_add_test(test_execute_axes SOURCES axes_execute_test.cpp LIBS ss_execute ss_physics ss_execute_test_fixture fmt::fmt LABELS concurrency)
+# The stretch reflex on the quick example's Hill muscles (real physics).
+ss_add_test(test_execute_feedback SOURCES feedback_physics_test.cpp
+            LIBS ss_physics ss_optimize ss_simulate ss_model stancesweep_simbody LABELS concurrency)
