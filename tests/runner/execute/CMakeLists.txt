@@ -30,3 +30,6 @@ ss_add_test(test_execute_axes SOURCES axes_execute_test.cpp LIBS ss_execute ss_p
 # [model] locked_coordinates, [coactivation] actuated_coordinates and reserves on the real physics.
 ss_add_test(test_execute_balance SOURCES balance_test.cpp LIBS ss_physics ss_optimize ss_simulate ss_model stancesweep_simbody)
 ss_add_test(test_execute_refine_cli SOURCES refine_cli_test.cpp LIBS ss_execute_test_fixture ss_spec fmt::fmt LABELS concurrency)
+# The stretch reflex on the quick example's Hill muscles (real physics).
+ss_add_test(test_execute_feedback SOURCES feedback_physics_test.cpp
+            LIBS ss_physics ss_optimize ss_simulate ss_model stancesweep_simbody LABELS concurrency)
