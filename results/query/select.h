@@ -3,7 +3,7 @@
 //
 // --where takes comparisons combined with `and`, `or` and parentheses (`and`
 // binds tighter than `or`), e.g.
-//   muscle_model == "srs" and (target_knee_stiffness >= 600 or is_base == true)
+//   muscle_model == "srs" and (target_stiffness_Nm_per_rad >= 600 or is_base == true)
 //   config_id in ("srs-k300", "hill-k300") and displacement not in (0)
 // A comparison is COLUMN OP VALUE with OP one of == != < <= > >=, or COLUMN
 // [not] in (VALUE, ...). VALUE is a number (integers compare exactly with

@@ -60,7 +60,7 @@ void add_query_command(CLI::App& app, Action& action) {
   cmd->add_option("--table", o->table, "Table to print")->required()->check(CLI::IsMember(results::Store::table_names()));
   cmd->add_option("--where", o->where,
                   "Comparisons (== != < <= > >=, in (...), not in (...)) combined with and, or and parentheses, e.g. "
-                  "'muscle_model == \"srs\" and (target_knee_stiffness >= 600 or is_base == true)'; values are numbers, \"text\", "
+                  "'muscle_model == \"srs\" and (target_stiffness_Nm_per_rad >= 600 or is_base == true)'; values are numbers, \"text\", "
                   "true/false or nan");
   cmd->add_option("--columns", o->columns, "Comma-separated columns to print (default: all, in store order)");
   cmd->add_option("--sort", o->sort, "Order rows by these comma-separated columns, each COL, COL:asc or COL:desc (NaN last; default: store order)");

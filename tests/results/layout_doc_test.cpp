@@ -120,7 +120,7 @@ TEST(StoreFormat2, HasTheTargetJointStiffnessAndExcursionColumnsAndLongStatuses)
   level.opt_status = "Maximum_Iterations_Exceeded (Ipopt: maximum iterations exceeded; the nearest feasible stiffness was kept)";
   level.activations.assign(study.muscle_names.size(), 0.5);
   store.commit_levels(std::span<const LevelResult>(&level, 1));
-  EXPECT_EQ(store.metadata().format_version, 2);
+  EXPECT_EQ(store.metadata().format_version, layout::kFormatVersion);
   Table levels = store.table("levels");
   EXPECT_EQ(levels.strings("opt_status")[1], level.opt_status);  // longer than format 1's 64 bytes, not cut
   EXPECT_EQ(levels.strings("target_joint")[1], "knee");

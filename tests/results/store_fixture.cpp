@@ -23,8 +23,8 @@ results::StudyDefinition make_study(const StudyShape& shape) {
                       "5f2b7c1e9d", {"simulation.t_end=1.5", "output.muscle_forces=true"}, "models/gait2354.osim",
                       "a1b2c3d4", "0.1.0-test"};
   study.muscle_names = {"soleus_r", "gasmed_r", "vasti_r"};
-  study.levels.push_back({"base", true, results::kNotANumber});
-  for (double k : shape.knee_targets_Nm_per_rad) study.levels.push_back({fmt::format("k{}", k), false, k});
+  study.levels.push_back({"base", true, results::kNotANumber, ""});
+  for (double k : shape.knee_targets_Nm_per_rad) study.levels.push_back({fmt::format("k{}", k), false, k, "knee"});
   for (const char* model : {"hill", "srs"})
     for (const results::LevelDefinition& level : study.levels) {
       std::string config = fmt::format("{}-{}", model, level.level_id);

@@ -68,7 +68,7 @@ def main(store, expected_file):
 
 def check_formats(store, v1_store):
     """A format-2 store carries units; a format-1 store reads under the format-2 column names."""
-    check(ss.metadata(store)["format_version"] == 2, "the C++ tests write format 2")
+    check(ss.metadata(store)["format_version"] >= 2, "the C++ tests write format 2 or later")
     units = ss.units(store, "tasks")
     check(units["com_excursion_max_m"] == "m" and units["time_to_fall"] == "s" and units["stability_index"] == "",
           f"units of tasks: {units}")

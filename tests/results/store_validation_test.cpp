@@ -1,6 +1,7 @@
 // A file that is not a sound store is refused with an InputError naming the
 // file (and the dataset), never a crash; nothing is modified by trying.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <hdf5.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #endif
 
 #include "core/common/input_error.h"
+#include "results/layout.h"
 #include "results/store.h"
 #include "tests/results/store_fixture.h"
 #include "tests/support/test_paths.h"
@@ -94,9 +96,16 @@ TEST(StoreValidation, AnUnsupportedFormatVersionIsNamed) {
   GoodStore g = good_store("version");
   edit_with_hdf5(g.path, [](hid_t file) {
     H5Adelete(file, "format_version");
-    write_scalar_int_attribute(file, "format_version", 2);
+    write_scalar_int_attribute(file, "format_version", layout::kFormatVersion + 1);
   });
-  expect_refused(g.path, "format version 2 is not supported: this stancesweep reads version 1 (the store was written by a newer");
+  expect_refused(g.path, fmt::format("format version {} is not supported: this stancesweep reads versions 1 to {} (the store was "
+                                     "written by a newer", layout::kFormatVersion + 1, layout::kFormatVersion));
+  GoodStore old = good_store("version-0");
+  edit_with_hdf5(old.path, [](hid_t file) {
+    H5Adelete(file, "format_version");
+    write_scalar_int_attribute(file, "format_version", 0);
+  });
+  expect_refused(old.path, "format version 0 is not supported: this stancesweep reads versions 1 to");
 }
 
 TEST(StoreValidation, ADatasetOfTheWrongShapeIsNamed) {

@@ -30,7 +30,7 @@ results::StudyDefinition bench_study(std::size_t levels, bool trajectories) {
   study.muscle_names = {"m1", "m2", "m3"};
   for (std::size_t l = 0; l < levels; ++l) {
     std::string level = fmt::format("k{}", 100 + l);
-    study.levels.push_back({level, false, 100.0 + static_cast<double>(l)});
+    study.levels.push_back({level, false, 100.0 + static_cast<double>(l), "knee"});
     for (std::string model : {"hill", "srs"}) {
       std::string config = fmt::format("{}-{}", model, level);
       study.configs.push_back({config, model, level});

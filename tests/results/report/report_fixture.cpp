@@ -45,7 +45,7 @@ results::StudyDefinition definition_of(const spec::SweepSpec& spec, const model:
                       spec.model.resolved_file,
                       spec::sha256_hex_of_file(spec.model.resolved_file),
                       "0.1.0"};
-  for (const plan::Level& l : plan.levels) study.levels.push_back({l.level_id, l.is_base, l.target_Nm_per_rad});
+  for (const plan::Level& l : plan.levels) study.levels.push_back({l.level_id, l.is_base, l.target_Nm_per_rad, l.is_base ? "" : "knee"});
   for (const plan::Config& c : plan.configs)
     study.configs.push_back({c.config_id, spec::to_string(c.muscle_model), plan.levels[c.level].level_id});
   for (const plan::Task& t : plan.tasks) study.tasks.push_back({t.task_id, plan.configs[t.config].config_id, t.displacement_m});
@@ -168,15 +168,12 @@ results::TaskResult task_result(const results::StudyDefinition& study, const res
 }
 
 void make_failed(results::TaskResult& r) {
-  r = {r.task_id,
-       false,
-       "integrator failed: step size below the minimum at t = 0.41 s",
-       results::kNotANumber,
-       results::kNotANumber,
-       false,
-       12.0,
-       900,
-       {}};
+  results::TaskResult failed;
+  failed.task_id = r.task_id;
+  failed.error = "integrator failed: step size below the minimum at t = 0.41 s";
+  failed.wall_time_s = 12.0;
+  failed.integrator_steps = 900;
+  r = std::move(failed);
 }
 
 }  // namespace
