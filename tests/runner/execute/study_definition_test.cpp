@@ -43,13 +43,9 @@ void expect_same_outcome(const runner::LevelOutcome& a, const runner::LevelOutco
   EXPECT_EQ(a.ok, b.ok);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.error, b.error);
-  EXPECT_EQ(a.iterations, b.iterations);
-  for (auto field : {&runner::LevelOutcome::objective, &runner::LevelOutcome::max_constraint_violation, &runner::LevelOutcome::max_activation,
-                     &runner::LevelOutcome::hip_stiffness_srs, &runner::LevelOutcome::knee_stiffness_srs,
-                     &runner::LevelOutcome::ankle_stiffness_srs, &runner::LevelOutcome::hip_stiffness_hill,
-                     &runner::LevelOutcome::knee_stiffness_hill, &runner::LevelOutcome::ankle_stiffness_hill,
-                     &runner::LevelOutcome::wall_time_s})
-    EXPECT_TRUE(same_bits(a.*field, b.*field));
+  // Every metric of the descriptor table, bit for bit, then the wall time.
+  EXPECT_TRUE(metrics::same_bits<optimize::LevelMetrics>(optimize::level_metric_descriptors(), a, b));
+  EXPECT_TRUE(same_bits(a.wall_time_s, b.wall_time_s));
   ASSERT_EQ(a.activations.size(), b.activations.size());
   for (std::size_t m = 0; m < a.activations.size(); ++m) EXPECT_TRUE(same_bits(a.activations[m], b.activations[m]));
   ASSERT_EQ(a.muscle_forces_N.size(), b.muscle_forces_N.size());
