@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 
+#include "core/common/input_error.h"
 #include "runner/spec/axis.h"
 #include "runner/spec/spec_reader.h"
 
@@ -74,12 +75,62 @@ std::vector<Config> make_configs(const std::vector<spec::SweptKey>& axes, const 
   return configs;
 }
 
+std::uint64_t fnv1a_continue(std::uint64_t hash, std::string_view bytes) {
+  for (unsigned char byte : bytes) hash = (hash ^ byte) * kFnvPrime;
+  return hash;
+}
+
+// The ids of task_id_for, with each configuration's prefix hashed once and each
+// displacement printed once: FNV-1a runs byte by byte, so hashing
+// "config_id" then "|displacement" gives the hash of their concatenation.
+// (A 10-million-task plan would otherwise format and hash 10 million strings.)
 std::vector<Task> make_tasks(const std::vector<Config>& configs, const std::vector<double>& displacements_m) {
+  std::vector<std::string> suffixes;
+  suffixes.reserve(displacements_m.size());
+  for (double d : displacements_m) suffixes.push_back(task_key("", d));
   std::vector<Task> tasks;
   tasks.reserve(configs.size() * displacements_m.size());
-  for (std::size_t config = 0; config < configs.size(); ++config)
-    for (double d : displacements_m) tasks.push_back({task_id_for(configs[config].config_id, d), config, d});
+  for (std::size_t config = 0; config < configs.size(); ++config) {
+    const std::uint64_t prefix = fnv1a_continue(kFnvOffsetBasis, configs[config].config_id);
+    for (std::size_t i = 0; i < displacements_m.size(); ++i)
+      tasks.push_back({static_cast<std::int64_t>(fnv1a_continue(prefix, suffixes[i]) & kNonNegativeInt64), config, displacements_m[i]});
+  }
   return tasks;
+}
+
+// a * b, or `limit + 1` once the product exceeds `limit` (so no count overflows).
+std::uint64_t capped_product(std::uint64_t a, std::uint64_t b, std::uint64_t limit) {
+  if (a != 0 && b > limit / a) return limit + 1;
+  return std::min(a * b, limit + 1);
+}
+
+std::uint64_t axis_combinations(const std::vector<spec::SweptKey>& axes, spec::AxisStage stage) {
+  std::uint64_t n = 1;
+  for (const spec::SweptKey& a : axes)
+    if (a.stage == stage) n = capped_product(n, a.values.size(), kMaxPlanTasks);
+  return n;
+}
+
+// Counted before anything is built, so an oversized plan is refused at once
+// rather than by running out of memory.
+void check_plan_size(const spec::SweepSpec& spec) {
+  const std::uint64_t limit = kMaxPlanTasks;
+  std::uint64_t targets = spec.coactivation.levels_Nm_per_rad.size() + (spec.coactivation.include_base ? 1 : 0);
+  std::uint64_t levels = capped_product(capped_product(axis_combinations(spec.axes, spec::AxisStage::Variant),
+                                                       axis_combinations(spec.axes, spec::AxisStage::Level), limit),
+                                        targets, limit);
+  std::uint64_t configs = capped_product(capped_product(levels, spec.muscles.models.size(), limit),
+                                         axis_combinations(spec.axes, spec::AxisStage::Task), limit);
+  std::uint64_t tasks = capped_product(configs, spec.perturbation.displacements_m.size(), limit);
+  if (tasks <= limit) return;
+  std::string count = configs > limit ? fmt::format("more than {} configurations", limit)
+                                      : fmt::format("{} configurations x {} displacements = {} tasks", configs,
+                                                    spec.perturbation.displacements_m.size(),
+                                                    configs * spec.perturbation.displacements_m.size());
+  throw InputError({spec.source_file, 0, "perturbation.displacements_m"},
+                   fmt::format("the plan is too large: {}; one study holds at most {} tasks (docs/specification.md, \"Plan size\"): "
+                               "use a coarser grid or fewer levels, or split the study into several specifications",
+                               count, limit));
 }
 
 // Each distinct combination the plan uses reads as a specification.
@@ -93,6 +144,7 @@ void check_combinations(const spec::SweepSpec& spec, const std::vector<Config>& 
 }  // namespace
 
 Plan make_plan(const spec::SweepSpec& spec) {
+  check_plan_size(spec);
   Plan plan;
   plan.axes = spec.axes;
   plan.variants = make_variants(plan.axes);
@@ -130,11 +182,7 @@ std::string task_key(const std::string& config_id, double displacement_m) {
   return config_id + "|" + spec::axis_value_key(displacement_m);
 }
 
-std::uint64_t fnv1a_64(std::string_view bytes) {
-  std::uint64_t hash = kFnvOffsetBasis;
-  for (unsigned char byte : bytes) hash = (hash ^ byte) * kFnvPrime;
-  return hash;
-}
+std::uint64_t fnv1a_64(std::string_view bytes) { return fnv1a_continue(kFnvOffsetBasis, bytes); }
 
 std::int64_t task_id_for(const std::string& config_id, double displacement_m) {
   return static_cast<std::int64_t>(fnv1a_64(task_key(config_id, displacement_m)) & kNonNegativeInt64);

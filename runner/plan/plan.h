@@ -59,12 +59,17 @@ struct Plan {
   std::vector<Task> tasks;  // grouped by configuration, displacements ascending
 };
 
+// The most tasks one plan may hold: a store of that many rows is about 11 GB
+// and is created, resumed and summarised in bounded time (docs/performance.md).
+inline constexpr std::uint64_t kMaxPlanTasks = 10'000'000;
+
 // Variants: the variant axes' combinations, the last axis (in key order) fastest.
 // Levels: variant-major, then the level axes' combinations, then the base first
 // (if included) and the targets ascending. Configurations: the muscle models in
 // specification order, each over every level, each over the task axes'
 // combinations. Tasks: configuration-major, displacements ascending.
-// Every combination is read (spec::spec_at): one the specification rejects is an InputError.
+// Every combination is read (spec::spec_at): one the specification rejects is an InputError,
+// and so is a plan of more than kMaxPlanTasks tasks (naming perturbation.displacements_m).
 Plan make_plan(const spec::SweepSpec& spec);
 
 // The "-key=value" parts of the axes of the given stages, in key order.

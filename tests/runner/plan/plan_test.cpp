@@ -242,5 +242,24 @@ TEST(PlanLookups, FindWhatThePlanHoldsAndNothingElse) {
   EXPECT_EQ(find_task(p, std::int64_t{12345}), nullptr);
 }
 
+// The limit is counted before anything is built: a plan just over it is refused
+// at once, naming the key that multiplies it, and one exactly at it is built.
+TEST(Plan, RefusesMoreTasksThanTheLimitNamingTheDisplacements) {
+  // 2 muscle models x 50 levels x 100,001 displacements = 10,000,100 tasks.
+  std::vector<double> levels, displacements;
+  for (int k = 0; k < 50; ++k) levels.push_back(100 + k);
+  for (int i = 0; i <= 100'000; ++i) displacements.push_back(-0.5 + i * 1e-5);
+  try {
+    make_plan(sweep(levels, displacements, false));
+    FAIL() << "a plan over the limit was built";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "perturbation.displacements_m");
+    EXPECT_NE(e.problem().find("100 configurations x 100001 displacements = 10000100 tasks"), std::string::npos) << e.problem();
+    EXPECT_NE(e.problem().find("at most 10000000 tasks"), std::string::npos) << e.problem();
+  }
+  displacements.pop_back();
+  EXPECT_EQ(make_plan(sweep(levels, displacements, false)).tasks.size(), kMaxPlanTasks);
+}
+
 }  // namespace
 }  // namespace stancesweep::plan
