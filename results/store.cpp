@@ -31,14 +31,15 @@ Store Store::open_writable(const std::string& path, WriteLock lock) {
   return Store(std::make_unique<Impl>(std::move(file), std::move(contents)));
 }
 
-Store Store::create(const std::string& path, const StudyDefinition& study) {
+Store Store::create(const std::string& path, const StudyDefinition& study, const CreationProgress& progress) {
+  if (progress) progress(0, study.tasks.size());  // before the tables are built in memory, which takes seconds for millions of rows
   return with_store_errors(path, [&] {
     std::error_code unreadable;
     if (std::filesystem::exists(path, unreadable) || unreadable)
       throw InputError({path, 0, {}}, "already exists; give a new file name (or use `stancesweep resume` to continue it)");
     StoreContents contents = contents_for(study, path);
     WriteLock lock = build_beside(path, Replace::No, estimated_file_bytes(contents),
-                                  [&](StoreFile& file) { write_structure(file, contents, utc_now()); });
+                                  [&](StoreFile& file) { write_structure(file, contents, utc_now(), progress); });
     return open_writable(path, std::move(lock));
   });
 }

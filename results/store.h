@@ -14,6 +14,7 @@
 // Problems with the file (missing, foreign, damaged, wrong version, full disk,
 // read-only folder, locked) raise InputError naming the file.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -31,9 +32,15 @@ class Store {
  public:
   enum class Access { ReadOnly, ReadWrite };
 
+  // Called while a store is created: `rows_written` of the tasks table's
+  // `rows_total`, first with 0, then after each block of rows. It may throw to
+  // abandon the creation: the temporary file is removed and the exception
+  // passes through unchanged.
+  using CreationProgress = std::function<void(std::uint64_t rows_written, std::uint64_t rows_total)>;
+
   // A new store at `path` (which must not exist), every result pending. Built
   // under a temporary name in the same folder and renamed into place.
-  static Store create(const std::string& path, const StudyDefinition& study);
+  static Store create(const std::string& path, const StudyDefinition& study, const CreationProgress& progress = {});
   static Store open(const std::string& path, Access access);
   // Rebuilds the store for a study with more levels, configurations or tasks:
   // a new file next to it receives the new definition and every committed

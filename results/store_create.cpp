@@ -18,6 +18,8 @@ std::string utc_now() {
 
 namespace {
 
+using CreationProgress = std::function<void(std::uint64_t, std::uint64_t)>;
+
 constexpr std::uint64_t kMetadataAllowanceBytes = 1 << 20;
 
 h5::Handle file_type(ColumnKind kind, std::size_t string_bytes) {
@@ -46,7 +48,8 @@ std::size_t longest(const std::vector<std::string>& names) {
   return width;
 }
 
-void create_column(hid_t group, const layout::ColumnSpec& spec, std::size_t rows) {
+// A column's dataset, space reserved; write_table writes every row of it.
+h5::Handle create_column(hid_t group, const layout::ColumnSpec& spec, std::size_t rows) {
   h5::Handle type = file_type(spec.kind, spec.string_bytes);
   std::vector<char> fill(std::max<std::size_t>(bytes_per_value(spec), 8), '\0');
   if (spec.kind == ColumnKind::Float64) {
@@ -54,8 +57,26 @@ void create_column(hid_t group, const layout::ColumnSpec& spec, std::size_t rows
     std::memcpy(fill.data(), &nan, sizeof nan);
   }
   if (!spec.string_fill.empty()) std::memcpy(fill.data(), spec.string_fill.data(), spec.string_fill.size());
-  h5::create_dataset(group, std::string(spec.name), type.get(), {rows}, fill.data());
+  return h5::create_unfilled_dataset(group, std::string(spec.name), type.get(), {rows}, fill.data());
 }
+
+void write_column_range(hid_t dataset, const Column& column, std::size_t first, std::size_t count) {
+  if (const auto* v = std::get_if<std::vector<double>>(&column.values)) {
+    h5::write_range(dataset, H5T_NATIVE_DOUBLE, first, count, v->data() + first);
+  } else if (const auto* v = std::get_if<std::vector<std::int64_t>>(&column.values)) {
+    h5::write_range(dataset, H5T_NATIVE_INT64, first, count, v->data() + first);
+  } else {
+    std::size_t width = h5::dataset_type_size(dataset);
+    h5::Handle memory_type = h5::string_type(width);
+    const auto& strings = std::get<std::vector<std::string>>(column.values);
+    std::vector<char> packed = h5::pack_strings(std::span(strings).subspan(first, count), width);
+    h5::write_range(dataset, memory_type.get(), first, count, packed.data());
+  }
+}
+
+// Rows per write while a table is created: small enough that progress is
+// reported and an interruption noticed well within a second.
+constexpr std::size_t kCreationBlockRows = 1 << 16;
 
 void create_name_list(hid_t group, const std::string& name, const std::vector<std::string>& names) {
   h5::Handle type = h5::string_type(longest(names));
@@ -63,12 +84,20 @@ void create_name_list(hid_t group, const std::string& name, const std::vector<st
   h5::write_strings(dataset.get(), names);
 }
 
-void write_table(StoreFile& file, const layout::TableSpec& spec, const Table& table) {
+// Every row written once, plan values and pending fill alike (`table` holds
+// both), block by block: no separate fill pass, and `progress` hears of each block.
+void write_table(StoreFile& file, const layout::TableSpec& spec, const Table& table, const CreationProgress& progress) {
   h5::Handle group = h5::create_group(file.root(), std::string(spec.name));
-  for (const layout::ColumnSpec& c : spec.columns) create_column(group.get(), c, table.rows());
-  std::vector<std::size_t> rows = all_rows(table.rows());
-  Table plan = table.select(rows, layout::column_names(spec, layout::ColumnRole::Plan));
-  file.write_rows(std::string(spec.name), rows, plan);
+  std::vector<h5::Handle> datasets;
+  for (const layout::ColumnSpec& c : spec.columns) datasets.push_back(create_column(group.get(), c, table.rows()));
+  const std::size_t rows = table.rows();
+  if (progress) progress(0, rows);
+  for (std::size_t first = 0; first < rows; first += kCreationBlockRows) {
+    std::size_t count = std::min(kCreationBlockRows, rows - first);
+    for (std::size_t c = 0; c < spec.columns.size(); ++c)
+      write_column_range(datasets[c].get(), table.column(spec.columns[c].name), first, count);
+    if (progress) progress(first + count, rows);
+  }
 }
 
 void write_study(StoreFile& file, const StoreContents& c, const std::string& created_utc) {
@@ -143,12 +172,12 @@ std::uint64_t estimated_file_bytes(const StoreContents& c) {
   return bytes + trajectory_bytes(c);
 }
 
-void write_structure(StoreFile& file, const StoreContents& c, const std::string& created_utc) {
+void write_structure(StoreFile& file, const StoreContents& c, const std::string& created_utc, const CreationProgress& progress) {
   write_study(file, c, created_utc);
-  write_table(file, layout::configs(), c.configs);
-  write_table(file, layout::levels(), c.levels);
-  write_table(file, layout::tasks(), c.tasks);
-  write_table(file, layout::overall(), c.overall);
+  write_table(file, layout::configs(), c.configs, {});
+  write_table(file, layout::levels(), c.levels, {});
+  write_table(file, layout::tasks(), c.tasks, progress);
+  write_table(file, layout::overall(), c.overall, {});
   write_activations(file, c);
   if (c.keep_trajectories) write_trajectory_structure(file, c);
 }

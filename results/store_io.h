@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing a store's datasets. Internal to results/.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,8 +18,10 @@ std::string utc_now();
 // Raw bytes the datasets of `contents` occupy, plus room for metadata.
 std::uint64_t estimated_file_bytes(const StoreContents& contents);
 // Every group, dataset and attribute of a new store, each dataset at its final
-// size and filled; then the plan columns.
-void write_structure(StoreFile& file, const StoreContents& contents, const std::string& created_utc);
+// size and filled; then the plan columns. `progress` (may be empty) is told of
+// the tasks table's rows as they are written (Store::CreationProgress).
+void write_structure(StoreFile& file, const StoreContents& contents, const std::string& created_utc,
+                     const std::function<void(std::uint64_t, std::uint64_t)>& progress = {});
 
 // Reads and validates everything but the trajectories; InputError naming the
 // file and the dataset on anything unexpected.

@@ -29,11 +29,11 @@ Handle simple_space(const Dims& dims) {
 // Creation properties shared by every dataset: contiguous, space reserved and
 // filled at creation, no modification times (they would make two runs of the
 // same study differ, and updating them would be a metadata write).
-Handle dataset_creation_plist(hid_t file_type, const void* fill_value) {
+Handle dataset_creation_plist(hid_t file_type, const void* fill_value, H5D_fill_time_t fill_time = H5D_FILL_TIME_ALLOC) {
   Handle dcpl = own_plist(H5Pcreate(H5P_DATASET_CREATE), "making dataset properties");
   check(H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS), "setting a contiguous layout");
   check(H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY), "setting early allocation");
-  check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), "setting the fill time");
+  check(H5Pset_fill_time(dcpl.get(), fill_time), "setting the fill time");
   if (fill_value) check(H5Pset_fill_value(dcpl.get(), file_type, fill_value), "setting the fill value");
   check(H5Pset_obj_track_times(dcpl.get(), 0), "turning off time tracking");
   return dcpl;
@@ -91,6 +91,13 @@ Handle create_dataset(hid_t parent, const std::string& name, hid_t file_type, co
                      "creating dataset " + name);
 }
 
+Handle create_unfilled_dataset(hid_t parent, const std::string& name, hid_t file_type, const Dims& dims, const void* fill_value) {
+  Handle space = simple_space(dims);
+  Handle dcpl = dataset_creation_plist(file_type, fill_value, H5D_FILL_TIME_NEVER);
+  return own_dataset(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                     "creating dataset " + name);
+}
+
 Handle open_dataset(hid_t parent, const std::string& name) {
   return own_dataset(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "opening dataset " + name);
 }
@@ -133,6 +140,14 @@ void write_rows(hid_t dataset, hid_t memory_type, std::span<const hsize_t> rows,
   Handle file_space = dataset_space(dataset);
   check(H5Sselect_elements(file_space.get(), H5S_SELECT_SET, rows.size(), rows.data()), "selecting rows of " + object_name(dataset));
   Handle memory_space = simple_space({rows.size()});
+  check(H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), "writing " + object_name(dataset));
+}
+
+void write_range(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count, const void* data) {
+  if (count == 0) return;
+  Handle file_space = dataset_space(dataset);
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &first, nullptr, &count, nullptr), "selecting rows of " + object_name(dataset));
+  Handle memory_space = simple_space({count});
   check(H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), "writing " + object_name(dataset));
 }
 

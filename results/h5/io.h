@@ -26,6 +26,9 @@ bool has_object(hid_t parent, const std::string& name);
 
 // Empty `dims` makes a scalar.
 Handle create_dataset(hid_t parent, const std::string& name, hid_t file_type, const Dims& dims, const void* fill_value);
+// The same, space reserved but not filled: the caller writes every element
+// (in pieces it can report on); the fill value is still recorded for readers.
+Handle create_unfilled_dataset(hid_t parent, const std::string& name, hid_t file_type, const Dims& dims, const void* fill_value);
 Handle open_dataset(hid_t parent, const std::string& name);
 
 Dims dataset_dims(hid_t dataset);
@@ -39,6 +42,8 @@ void write_whole(hid_t dataset, hid_t memory_type, const void* data);
 void read_whole(hid_t dataset, hid_t memory_type, void* data);
 // 1-D datasets: one value per listed row, in the order given.
 void write_rows(hid_t dataset, hid_t memory_type, std::span<const hsize_t> rows, const void* data);
+// 1-D datasets: `count` values from row `first` on.
+void write_range(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count, const void* data);
 // N-D datasets: the whole slab at `index` of the first dimension.
 void write_slab(hid_t dataset, hid_t memory_type, hsize_t index, const void* data);
 void read_slab(hid_t dataset, hid_t memory_type, hsize_t index, void* data);

@@ -2,11 +2,15 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 
 #include <toml++/toml.h>
@@ -91,6 +95,33 @@ int run_session(results::Store& store, const plan::Plan& plan, const runner::Phy
 
 int resume_sweep(const ResumeOptions& o, SessionRunner& how);
 
+// Thrown from the creation progress when SIGINT or SIGTERM arrived: the
+// half-built store is removed and the command exits 3.
+struct CreationInterrupted {};
+
+// A large store takes seconds to create: its progress is printed from the
+// start (a JSON line off a terminal, as the sweep's progress), then at most once
+// a second and at the end; an interruption stops the creation at the next block.
+results::Store::CreationProgress creation_progress(const std::string& store_file) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  auto last = std::make_shared<std::optional<Clock::time_point>>();
+  const bool terminal = ::isatty(::fileno(stderr));
+  return [=](std::uint64_t written, std::uint64_t total) {
+    if (execute::interrupt_flag().load()) throw CreationInterrupted{};
+    const Clock::time_point now = Clock::now();
+    if (*last && now - **last < std::chrono::seconds(1) && written != total) return;
+    *last = now;
+    const double elapsed_s = std::chrono::duration<double>(now - start).count();
+    if (terminal)
+      fmt::print(stderr, "creating {}: {} of {} task rows written, {:.1f} s\n", store_file, written, total, elapsed_s);
+    else
+      fmt::print(stderr, "{{\"event\":\"creating_store\",\"elapsed_s\":{},\"task_rows_written\":{},\"task_rows\":{}}}\n", elapsed_s, written,
+                 total);
+    std::fflush(stderr);
+  };
+}
+
 int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& how) {
   std::error_code unreadable;
   if (o.resume && (std::filesystem::exists(o.store_file, unreadable) || unreadable)) {
@@ -108,8 +139,14 @@ int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& 
   // The physics is built for the whole plan, so a shard's numbers are the whole study's.
   std::unique_ptr<runner::Physics> physics = make_physics(o.dry_physics, spec, plan);
   results::StudyDefinition study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
-  results::Store store = results::Store::create(o.store_file, study);
-  return run_session(store, part, *physics, execute::pending_work(part, store, false, stages), spec, how);
+  std::optional<results::Store> store;
+  try {
+    store.emplace(results::Store::create(o.store_file, study, creation_progress(o.store_file)));
+  } catch (const CreationInterrupted&) {
+    fmt::print(stderr, "stancesweep: interrupted while creating {}; no store was left behind\n", o.store_file);
+    return kExitInterrupted;
+  }
+  return run_session(*store, part, *physics, execute::pending_work(part, *store, false, stages), spec, how);
 }
 
 // A shard's store holds part of the plan (docs/cluster.md): its session runs that part.

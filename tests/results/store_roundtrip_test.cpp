@@ -353,5 +353,59 @@ TEST(StoreRoundTrip, InterruptedAndUninterruptedRunsStoreIdenticalResults) {
   for (const TaskDefinition& t : study.tasks) expect_same_trajectory(a.trajectory(t.task_id), b.trajectory(t.task_id), t.task_id);
 }
 
+// More rows than one creation block (65,536): the progress callback hears of
+// every block in order, from 0 to all rows, and every row reads back as planned
+// and pending.
+TEST(StoreCreation, ReportsProgressBlockByBlockAndWritesEveryRow) {
+  test::StudyShape shape;
+  shape.keep_trajectories = false;
+  shape.displacements_m.clear();
+  for (int i = 0; i < 11'000; ++i) shape.displacements_m.push_back(-0.5 + i * 1e-4);
+  StudyDefinition study = test::make_study(shape);  // 2 models x 3 levels x 11,000 = 66,000 tasks
+  ASSERT_GT(study.tasks.size(), std::size_t{1} << 16);
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> calls;
+  std::string path = fresh_store("store-create-progress");
+  Store store = Store::create(path, study, [&](std::uint64_t written, std::uint64_t total) { calls.emplace_back(written, total); });
+  ASSERT_GE(calls.size(), 3u);
+  EXPECT_EQ(calls.front().first, 0u);
+  EXPECT_EQ(calls.back().first, study.tasks.size());
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(calls[i].second, study.tasks.size());
+    if (i > 0) {
+      EXPECT_GE(calls[i].first, calls[i - 1].first);
+    }
+  }
+  std::vector<TaskRecord> tasks = store.tasks();
+  ASSERT_EQ(tasks.size(), study.tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    ASSERT_EQ(tasks[i].definition.task_id, study.tasks[i].task_id) << i;
+    ASSERT_EQ(tasks[i].definition.config_id, study.tasks[i].config_id) << i;
+    ASSERT_EQ(tasks[i].definition.displacement_m, study.tasks[i].displacement_m) << i;
+    ASSERT_EQ(tasks[i].state.status, RowStatus::Pending) << i;
+    ASSERT_EQ(tasks[i].state.commit_count, 0) << i;
+    ASSERT_TRUE(std::isnan(tasks[i].result.time_to_fall_s)) << i;
+    ASSERT_EQ(tasks[i].result.error, "") << i;
+  }
+}
+
+// A callback that throws abandons the creation: the exception passes through
+// and neither the store nor its temporary file is left behind.
+TEST(StoreCreation, AProgressCallbackThatThrowsLeavesNoFile) {
+  struct Stop {};
+  test::StudyShape shape;
+  shape.keep_trajectories = false;
+  shape.displacements_m.clear();
+  for (int i = 0; i < 11'000; ++i) shape.displacements_m.push_back(-0.5 + i * 1e-4);
+  StudyDefinition study = test::make_study(shape);
+  std::string path = fresh_store("store-create-interrupted");
+  EXPECT_THROW(Store::create(path, study,
+                             [](std::uint64_t written, std::uint64_t) {
+                               if (written > 0) throw Stop{};
+                             }),
+               Stop);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_TRUE(std::filesystem::is_empty(std::filesystem::path(path).parent_path()));
+}
+
 }  // namespace
 }  // namespace stancesweep::results
