@@ -10,6 +10,7 @@
 #include <chrono>
 #include <deque>
 #include <list>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -18,6 +19,7 @@
 
 #include "runner/execute/result_writer.h"
 #include "runner/execute/study_definition.h"
+#include "runner/execute/tsan_handoff.h"
 
 namespace stancesweep::execute::mpi {
 
@@ -242,6 +244,34 @@ class Coordinator {
   std::size_t remaining_ = 0;  // levels and tasks without a result yet
 };
 
+// For ThreadSanitizer (tsan_handoff.h). A worker rank's arena keeps no slot for the thread
+// that talks MPI, so each arena.execute runs its functor on one of TBB's threads, and each
+// item runs on another through the task group: both hand-overs, and the return from
+// arena.execute, pass through the uninstrumented library. Released before each hand-over and
+// acquired first by what is handed over. Items acquire only g_item_handed, so they stay
+// unordered among themselves; each releases g_item_done last, acquired after group.wait.
+char g_into_arena, g_out_of_arena, g_item_handed, g_item_done;
+
+// arena.execute(body), its hand-over to a TBB thread and back stated. The closure is built
+// before the release, so its writes come before it.
+template <typename Body>
+void execute_in(tbb::task_arena& arena, const Body& body) {
+  auto annotated = [&body] {
+    taken_over(&g_into_arena);
+    body();
+    handed_over(&g_out_of_arena);
+  };
+  handed_over(&g_into_arena);
+  arena.execute(annotated);
+  taken_over(&g_out_of_arena);
+}
+
+// A received item and where it is in the plan.
+struct Job {
+  WorkItem item;
+  std::size_t level_index = 0, task_index = 0;
+};
+
 // One item on a worker; nullopt when cancelled meanwhile (the result may be cut short).
 void run_item(const runner::Physics& physics, const plan::Plan& plan, const WorkItem& item, std::size_t level_index, std::size_t task_index,
               const std::atomic<bool>& cancel, WorkerReport& outbox, std::mutex& mutex) {
@@ -377,24 +407,38 @@ void serve(const runner::Physics& physics, const plan::Plan& plan, int threads, 
         std::vector<WorkItem> items = decode_work(m->bytes);
         asked -= std::min(asked, items.size());
         held += items.size();
+        std::vector<std::unique_ptr<Job>> jobs;
         for (WorkItem& item : items) {
           std::size_t l = item.is_level ? level_index.at(item.level_id) : 0;
           std::size_t t = item.is_level ? 0 : task_index.at(item.task_id);
-          arena.execute([&, item = std::move(item), l, t] {
-            group.run([&, item, l, t] {
+          jobs.push_back(std::make_unique<Job>(Job{std::move(item), l, t}));
+        }
+        execute_in(arena, [&] {
+          for (std::unique_ptr<Job>& job : jobs) {
+            // The task owns its job; its closure holds only a pointer and references, which
+            // TBB copies inside its own code.
+            auto task = [&, job = job.release()] {
+              taken_over(&g_item_handed);
+              std::unique_ptr<const Job> owned(job);
               Clock::time_point start = Clock::now();
-              run_item(physics, plan, item, l, t, cancel, outbox, mutex);
+              run_item(physics, plan, owned->item, owned->level_index, owned->task_index, cancel, outbox, mutex);
               busy_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
               ++finished;
               --held;
-            });
-          });
-        }
+              handed_over(&g_item_done);
+            };
+            handed_over(&g_item_handed);
+            group.run(task);
+          }
+        });
       }
     }
     if (!acted) std::this_thread::sleep_for(kIdlePoll);
   }
-  arena.execute([&] { group.wait(); });
+  execute_in(arena, [&] {
+    group.wait();
+    taken_over(&g_item_done);
+  });
   std::lock_guard lock(mutex);
   sends.send(encode(outbox), 0, kFinal);
   // Interrupted here first: rank 0 answers the final report with kStop; wait for it so nothing is left unreceived.
