@@ -189,7 +189,8 @@ TEST(MpiRun, KilledWorkerLosesOnlyItsWorkAndResumeFinishes) {
       return std::size_t{0};
     }
   };
-  ASSERT_TRUE(eventually([&] { return done() >= 20; }, 60));
+  // Generous: under ThreadSanitizer on a busy machine the ranks take minutes to start.
+  ASSERT_TRUE(eventually([&] { return done() >= 20; }, 600));
   pid_t worker = rank_process(mpirun, 1);
   ASSERT_GT(worker, 0);
   ::kill(worker, SIGKILL);
