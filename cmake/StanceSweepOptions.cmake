@@ -22,5 +22,14 @@ if(STANCESWEEP_SANITIZE)
   target_compile_options(stancesweep_flags INTERFACE -fsanitize=${STANCESWEEP_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(stancesweep_flags INTERFACE -fsanitize=${STANCESWEEP_SANITIZE})
 endif()
+# The fuzz targets (tests/fuzz, docs/fuzzing.md): libFuzzer is clang's, and every
+# StanceSweep object gets its coverage instrumentation so the fuzzers see our branches.
+option(STANCESWEEP_FUZZ "Build the libFuzzer targets only (clang; the fuzz preset)" OFF)
+if(STANCESWEEP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "STANCESWEEP_FUZZ needs clang: cmake --preset fuzz")
+  endif()
+  target_compile_options(stancesweep_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 # Headers include from the project root: #include "core/model/model.h".
 target_include_directories(stancesweep_flags INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)

@@ -27,7 +27,12 @@ if(STANCESWEEP_SANITIZE MATCHES "undefined")
   set_source_files_properties(execute/executor.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
 
-add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/json_inputs.cpp cli/model_info.cpp cli/validate.cpp)
+# The --pose and --activations readers (also a fuzz target's).
+add_library(ss_json_inputs STATIC cli/json_inputs.cpp)
+target_link_libraries(ss_json_inputs PUBLIC ss_model stancesweep_flags PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+
+add_library(ss_cli STATIC cli/version.cpp cli/logging.cpp cli/model_info.cpp cli/validate.cpp)
+target_link_libraries(ss_cli PUBLIC ss_json_inputs)
 target_sources(ss_cli PRIVATE cli/status.cpp cli/query.cpp)
 target_link_libraries(ss_cli PUBLIC ss_results)
 target_sources(ss_cli PRIVATE cli/run.cpp cli/merge.cpp cli/mpi_command.cpp)

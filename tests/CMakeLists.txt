@@ -1,3 +1,9 @@
+# A fuzzing build (the fuzz preset, clang) holds the fuzz targets only.
+if(STANCESWEEP_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
@@ -24,3 +30,4 @@ add_subdirectory(core)
 add_subdirectory(results)
 add_subdirectory(runner)
 add_subdirectory(cluster)
+add_subdirectory(fuzz)
