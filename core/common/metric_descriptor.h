@@ -53,7 +53,7 @@ bool same_bits(std::span<const Descriptor<Metrics>> table, const Metrics& a, con
   for (const Descriptor<Metrics>& d : table) {
     bool same = std::visit(
         [&](auto p) {
-          if constexpr (std::is_same_v<std::remove_reference_t<decltype(a.*p)>, double>)
+          if constexpr (std::is_same_v<std::remove_cvref_t<decltype(a.*p)>, double>)
             return std::bit_cast<std::uint64_t>(a.*p) == std::bit_cast<std::uint64_t>(b.*p);
           else
             return a.*p == b.*p;

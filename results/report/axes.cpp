@@ -19,7 +19,7 @@ const std::regex kAxisPart(R"(-([A-Za-z_][A-Za-z0-9_.]*)=)");
 std::string target_text(const StudyView& study, const ConfigDefinition& config) {
   const LevelRecord* level = study.level(config.level_id);
   if (!level || level->definition.is_base) return "base";
-  return fmt::format("{}", level->definition.target_knee_stiffness_Nm_per_rad);
+  return fmt::format("{}", level->definition.target_stiffness_Nm_per_rad);
 }
 
 // Numbers ascending (text such as "base" first), otherwise the order seen.

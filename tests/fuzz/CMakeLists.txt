@@ -49,7 +49,8 @@ foreach(name IN LISTS SS_FUZZ_TARGETS)
              COMMAND fuzz_${name} -max_total_time=${STANCESWEEP_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
                      -artifact_prefix=${work}/crashes/ ${dict} ${work}/corpus ${inputs})
     math(EXPR timeout "${STANCESWEEP_FUZZ_SECONDS} + 120")
-    set_tests_properties(fuzz_${name} PROPERTIES LABELS "fuzz;slow" TIMEOUT ${timeout})
+    set_tests_properties(fuzz_${name} PROPERTIES LABELS "fuzz;slow" TIMEOUT ${timeout}
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   else()
     add_executable(replay_fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
     target_link_libraries(replay_fuzz_${name} PRIVATE ss_fuzz_input ${SS_FUZZ_LIBS_${name}})

@@ -75,7 +75,8 @@ TEST(DryPhysics, TrajectoriesEndAtTheFallAndFitTheLayout) {
     runner::TaskOutcome t = physics->simulate(s.plan.configs[task.config], level, task.displacement_m, kNotCancelled);
     ASSERT_TRUE(t.ok);
     EXPECT_EQ(t.fell, t.time_to_fall_s < 2.0);
-    EXPECT_EQ(t.stability_index, !t.fell ? 1.0 : t.time_to_fall_s <= 0 ? 0.0 : 1 - std::exp(-t.time_to_fall_s * t.time_to_fall_s));
+    // S is computed as -expm1(-T^2); against 1 - exp(-T^2) it differs by rounding only (< 1e-15 absolute).
+    EXPECT_NEAR(t.stability_index, !t.fell ? 1.0 : t.time_to_fall_s <= 0 ? 0.0 : 1 - std::exp(-t.time_to_fall_s * t.time_to_fall_s), 1e-15);
     std::size_t n = t.trajectory.samples;
     ASSERT_GE(n, 1u);
     EXPECT_LE(n, 227u);

@@ -44,7 +44,8 @@ void expect_same_outcome(const runner::LevelOutcome& a, const runner::LevelOutco
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.error, b.error);
   // Every metric of the descriptor table, bit for bit, then the wall time.
-  EXPECT_TRUE(metrics::same_bits<optimize::LevelMetrics>(optimize::level_metric_descriptors(), a, b));
+  for (const metrics::Descriptor<optimize::LevelMetrics>& d : optimize::level_metric_descriptors())
+    EXPECT_TRUE(metrics::same_bits<optimize::LevelMetrics>(std::span(&d, 1), a, b)) << d.name;
   EXPECT_TRUE(same_bits(a.wall_time_s, b.wall_time_s));
   ASSERT_EQ(a.activations.size(), b.activations.size());
   for (std::size_t m = 0; m < a.activations.size(); ++m) EXPECT_TRUE(same_bits(a.activations[m], b.activations[m]));

@@ -80,7 +80,7 @@ TEST(SpecReader, FullSpecSetsEveryField) {
   EXPECT_EQ(k.reserve_penalty, 10.0);
   EXPECT_EQ(k.tolerance, 1e-8);
   EXPECT_EQ(k.max_iterations, 500);
-  EXPECT_EQ(s.perturbation, (PerturbationSection{{-0.1, 0.1}, 0.3, "quintic"}));
+  EXPECT_EQ(s.perturbation, (PerturbationSection{{-0.1, 0.1}, 0.3, "quintic", {}}));
   EXPECT_EQ(s.simulation, (SimulationSection{3.0, "cpodes", 1e-7, 0.02, 200.0, 60.0}));
   EXPECT_EQ(s.output, (OutputSection{false, false}));
 }
