@@ -29,6 +29,9 @@ nlohmann::json read_json_object(const std::string& argument, const std::string& 
     // nlohmann reports a byte offset; count lines up to it for the message.
     int line = inline_text ? 0 : 1 + int(std::count(text.begin(), text.begin() + std::min(text.size(), std::size_t(e.byte)), '\n'));
     throw InputError({where, line, ""}, fmt::format("malformed JSON: {}", e.what()));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond the range of a double (e.g. 1e999): nlohmann gives no position for it.
+    throw InputError({where, 0, ""}, fmt::format("a number in the JSON is out of range (beyond +-1.8e308): {}", e.what()));
   }
   if (!j.is_object()) throw InputError({where, 0, ""}, "expected a JSON object of name: number pairs");
   return j;
