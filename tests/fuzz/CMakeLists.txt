@@ -12,6 +12,9 @@ set(SS_FUZZ_LIBS_store ss_results)
 set(SS_FUZZ_SEEDS_spec ${PROJECT_SOURCE_DIR}/examples)
 set(SS_FUZZ_SEEDS_osim ${PROJECT_SOURCE_DIR}/models)
 set(STANCESWEEP_FUZZ_SECONDS 60 CACHE STRING "How long CTest runs each fuzz target (s)")
+# A fixed seed makes CTest's runs a repeatable regression check (a faster machine goes further
+# along the same sequence of mutations); exploration runs by hand use fresh seeds (docs/fuzzing.md).
+set(STANCESWEEP_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of CTest's fuzz runs")
 
 # The specification's section and key names, from the schema, as a libFuzzer dictionary.
 file(READ ${PROJECT_SOURCE_DIR}/schemas/sweep.schema.json schema)
@@ -46,7 +49,7 @@ foreach(name IN LISTS SS_FUZZ_TARGETS)
       set(dict -dict=${CMAKE_CURRENT_BINARY_DIR}/spec.dict)
     endif()
     add_test(NAME fuzz_${name}
-             COMMAND fuzz_${name} -max_total_time=${STANCESWEEP_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+             COMMAND fuzz_${name} -seed=${STANCESWEEP_FUZZ_SEED} -max_total_time=${STANCESWEEP_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
                      -artifact_prefix=${work}/crashes/ ${dict} ${work}/corpus ${inputs})
     math(EXPR timeout "${STANCESWEEP_FUZZ_SECONDS} + 120")
     set_tests_properties(fuzz_${name} PROPERTIES LABELS "fuzz;slow" TIMEOUT ${timeout}
