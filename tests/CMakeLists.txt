@@ -19,11 +19,11 @@ target_compile_definitions(ss_test_support PUBLIC ${SS_TEST_DEFINES})
 
 # ss_add_test(NAME SOURCES... LIBS ... [LABELS ...])
 function(ss_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ss_test_support GTest::gtest_main ${T_LIBS})
   add_dependencies(${name} stancesweep)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${T_ENVIRONMENT}")
 endfunction()
 
 # The rooms' include rules (docs/architecture.md), read from the source tree.
