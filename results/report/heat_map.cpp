@@ -83,13 +83,12 @@ std::string render_heat_map(const HeatMap& m) {
   };
   auto fraction = [&](double v) { return (v - range.min) / (range.max - range.min); };
   std::string id = escape_xml(m.id);
-  std::string out = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{0}\" class=\"plot heatmap\" viewBox=\"0 0 {1:.0f} {2:.0f}\" width=\"{1:.0f}\" "
-      "height=\"{2:.0f}\" font-family=\"Helvetica, Arial, sans-serif\" role=\"img\" aria-labelledby=\"{0}-title\">"
-      "<title id=\"{0}-title\">{3}</title><rect width=\"{1:.0f}\" height=\"{2:.0f}\" fill=\"#ffffff\"/>"
-      "<text x=\"{4:.1f}\" y=\"22\" font-size=\"16\" font-weight=\"bold\" fill=\"#111111\">{3}</text>"
-      "<text x=\"{4:.1f}\" y=\"40\" font-size=\"12\" fill=\"#333333\">{5}</text>",
-      id, kWidth, height, escape_xml(m.title), 20.0, escape_xml(m.subtitle));
+  std::string title = escape_xml(m.title);
+  std::string out = svg_opening(id, "plot heatmap", kWidth, height, title);
+  out += fmt::format(
+      "<text x=\"{0:.1f}\" y=\"22\" font-size=\"16\" font-weight=\"bold\" fill=\"#111111\">{1}</text>"
+      "<text x=\"{0:.1f}\" y=\"40\" font-size=\"12\" fill=\"#333333\">{2}</text>",
+      20.0, title, escape_xml(m.subtitle));
   // A categorical map of more cells than kMaxTitledCells is drawn without hover titles or cell
   // borders (its cells are then a few pixels wide; the values are in the data block), which keeps a
   // 10,000-task study's report under 5 MB.

@@ -287,6 +287,14 @@ std::vector<double> nice_ticks(double min, double max, int target_count) {
   return ticks;
 }
 
+std::string svg_opening(const std::string& id, const char* css_class, double width, double height, const std::string& title) {
+  return fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{0}\" class=\"{4}\" viewBox=\"0 0 {1:.0f} {2:.0f}\" width=\"{1:.0f}\" "
+      "height=\"{2:.0f}\" font-family=\"Helvetica, Arial, sans-serif\" role=\"img\" aria-labelledby=\"{0}-title\">"
+      "<title id=\"{0}-title\">{3}</title><rect width=\"{1:.0f}\" height=\"{2:.0f}\" fill=\"#ffffff\"/>",
+      id, width, height, title, css_class);
+}
+
 std::string escape_xml(const std::string& text) {
   std::string out;
   out.reserve(text.size());
@@ -318,13 +326,10 @@ std::string render_line_plot(const LinePlot& plot) {
   double height = plot_height(plot);
   Axes axes = make_axes(plot, height);
   std::string id = escape_xml(plot.id);
-  std::string out = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{0}\" class=\"plot\" viewBox=\"0 0 {1:.0f} {2:.0f}\" width=\"{1:.0f}\" "
-      "height=\"{2:.0f}\" "
-      "font-family=\"Helvetica, Arial, sans-serif\" role=\"img\" aria-labelledby=\"{0}-title\">"
-      "<title id=\"{0}-title\">{3}</title><rect width=\"{1:.0f}\" height=\"{2:.0f}\" fill=\"#ffffff\"/>"
-      "<text x=\"{4:.1f}\" y=\"26\" font-size=\"{5}\" font-weight=\"bold\" fill=\"#111111\">{3}</text>",
-      id, kWidth, height, escape_xml(plot.title), kPlotLeft, plot.title.size() > kLongTitle ? 12 : 16);
+  std::string title = escape_xml(plot.title);
+  std::string out = svg_opening(id, "plot", kWidth, height, title);
+  out += fmt::format("<text x=\"{:.1f}\" y=\"26\" font-size=\"{}\" font-weight=\"bold\" fill=\"#111111\">{}</text>", kPlotLeft,
+                     plot.title.size() > kLongTitle ? 12 : 16, title);
   out += axes_svg(plot, axes);
   out += data_svg(plot, axes.frame);
   out += legend_svg(plot);

@@ -73,4 +73,8 @@ std::vector<double> nice_ticks(double min, double max, int target_count = 6);
 // Text made safe for XML/HTML content and attribute values.
 std::string escape_xml(const std::string& text);
 
+// The opening of a standalone plot: the <svg> element (`id` and `title` already escaped), its
+// accessible <title> and a white background; the caller adds the visible title and closes it.
+std::string svg_opening(const std::string& id, const char* css_class, double width, double height, const std::string& title);
+
 }  // namespace stancesweep::results::report
