@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/simulate/stability.h"
+
 namespace stancesweep::refine {
 
 namespace {
@@ -52,33 +54,87 @@ DirectionMargins margins_of(const std::vector<Sample>& d) {
   return m;
 }
 
-double trapezoid(const Sample& a, const Sample& b) {
-  return 0.5 * (b.displacement_m - a.displacement_m) * (a.stability_index + b.stability_index);
+// Second divided difference of T over three samples, with T taken as a function of x(D): T''/2
+// in that variable between them.
+template <class X>
+double second_difference(const Sample& a, const Sample& b, const Sample& c, X x) {
+  double xa = x(a), xb = x(b), xc = x(c);
+  double ab = (b.time_to_fall_s - a.time_to_fall_s) / (xb - xa);
+  double bc = (c.time_to_fall_s - b.time_to_fall_s) / (xc - xb);
+  return (bc - ab) / (xc - xa);
 }
 
-// Second divided difference of S over three samples: S''/2 between them.
-double second_difference(const Sample& a, const Sample& b, const Sample& c) {
-  double ab = (b.stability_index - a.stability_index) / (b.displacement_m - a.displacement_m);
-  double bc = (c.stability_index - b.stability_index) / (c.displacement_m - b.displacement_m);
-  return (bc - ab) / (c.displacement_m - a.displacement_m);
+double linear_x(const Sample& s) { return s.displacement_m; }
+double log_x(const Sample& s) { return std::log(std::abs(s.displacement_m)); }
+
+// The integral of S over one interval between two samples and its estimated error.
+struct Piece {
+  double integral_m = 0.0;
+  double error_m = 0.0;
+};
+
+// The largest |dS/dT| for T between t1 and t2: S = 1 - exp(-T^2) has its steepest slope, sqrt(2/e),
+// at T = 1/sqrt(2).
+double steepest_slope(double t1, double t2) {
+  auto slope = [](double t) { return t > 0 && t < simulate::kStableHorizon_s ? 2.0 * t * std::exp(-t * t) : 0.0; };
+  const double peak = 1.0 / std::sqrt(2.0);
+  if (std::min(t1, t2) <= peak && peak <= std::max(t1, t2)) return slope(peak);
+  return std::max(slope(t1), slope(t2));
 }
 
-// Estimated trapezoid error over [s[i], s[i+1]] (docs/method.md): zero between two samples that
-// stand (S = 1) or fall during the move (S = 0); for a change of outcome, the bound for a
-// monotone S in between, w |dS| / 2; between two falls after the move, w^3 |S''| / 12 with S''
-// from a neighbouring third such sample, or the monotone bound while there is none.
-double interval_error(const std::vector<Sample>& s, std::size_t i) {
+// The integral over [a, b] of S(T(D)) with T interpolated linearly in D, or in ln |D| (a and b
+// on one side of D = 0), by 5-point Gauss-Legendre: S(T) is smooth where both ends fall after
+// the move, and the interpolation's error is what the estimate bounds.
+double integral_of_interpolated(const Sample& a, const Sample& b, bool logarithmic) {
+  static constexpr double kNodes[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
+  static constexpr double kWeights[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891, 0.2369268850561891};
+  double w = b.displacement_m - a.displacement_m, sum = 0.0;
+  for (int k = 0; k < 5; ++k) {
+    double d = a.displacement_m + 0.5 * w * (1.0 + kNodes[k]);
+    double f = logarithmic ? std::log(d / a.displacement_m) / std::log(b.displacement_m / a.displacement_m) : (d - a.displacement_m) / w;
+    sum += kWeights[k] * simulate::stability_index(a.time_to_fall_s + f * (b.time_to_fall_s - a.time_to_fall_s));
+  }
+  return 0.5 * w * sum;
+}
+
+// Over [s[i], s[i+1]] (docs/method.md): zero error between two samples that stand (S = 1) or fall
+// during the move (S = 0), the trapezoid with the bound for a monotone S in between, w |dS| / 2,
+// where the outcome changes. Between two falls after the move the time to fall is interpolated
+// (S follows from it), linearly in D or, on one side of D = 0, linearly in ln |D|, whichever
+// estimates the smaller error: near D = 0 a real model's T follows ln |D| (the slow escape above
+// the standing margin), a corner a rule in D resolves only with points every few millimetres,
+// and S = 1 - exp(-T^2) bends where T nears zero although T itself runs straight. The estimate
+// is the interpolation's error from the curvature of T that a neighbouring third such sample
+// shows, times the steepest dS/dT: in D, max|S'| w^3 |T''| / 12; in u = ln |D|, max|S'|
+// |D|max du^3 |T_uu| / 12; the monotone bound while there is no third sample.
+Piece interval_piece(const std::vector<Sample>& s, std::size_t i) {
   const Sample &a = s[i], &b = s[i + 1];
   Outcome oa = outcome_of(a), ob = outcome_of(b);
   double w = b.displacement_m - a.displacement_m;
-  double monotone = 0.5 * w * std::abs(b.stability_index - a.stability_index);
-  if (oa != ob) return monotone;
-  if (oa != Outcome::FallsAfterMove) return 0.0;
-  double curvature = -1.0;
-  if (i > 0 && outcome_of(s[i - 1]) == Outcome::FallsAfterMove) curvature = std::abs(second_difference(s[i - 1], a, b));
-  if (i + 2 < s.size() && outcome_of(s[i + 2]) == Outcome::FallsAfterMove)
-    curvature = std::max(curvature, std::abs(second_difference(a, b, s[i + 2])));
-  return curvature < 0 ? monotone : w * w * w * curvature / 6.0;
+  Piece trapezoid{0.5 * w * (a.stability_index + b.stability_index), 0.5 * w * std::abs(b.stability_index - a.stability_index)};
+  if (oa != ob) return trapezoid;
+  if (oa != Outcome::FallsAfterMove) return {trapezoid.integral_m, 0.0};
+  auto falls_after = [&](std::size_t k) { return outcome_of(s[k]) == Outcome::FallsAfterMove; };
+  auto one_side = [&](std::size_t from, std::size_t to) {
+    return (s[from].displacement_m > 0 && s[to].displacement_m > 0) || (s[from].displacement_m < 0 && s[to].displacement_m < 0);
+  };
+  double linear = -1.0, logarithmic = one_side(i, i + 1) ? -1.0 : INFINITY;
+  auto curvature = [&](std::size_t k) {
+    linear = std::max(linear, std::abs(second_difference(s[k], s[k + 1], s[k + 2], linear_x)));
+    logarithmic = one_side(k, k + 2) ? std::max(logarithmic, std::abs(second_difference(s[k], s[k + 1], s[k + 2], log_x))) : INFINITY;
+  };
+  if (i > 0 && falls_after(i - 1)) curvature(i - 1);
+  if (i + 2 < s.size() && falls_after(i + 2)) curvature(i);
+  if (linear < 0) return trapezoid;
+  double slope = steepest_slope(a.time_to_fall_s, b.time_to_fall_s);
+  Piece best{integral_of_interpolated(a, b, false), slope * w * w * w * linear / 6.0};
+  if (std::isfinite(logarithmic)) {
+    double du = std::abs(std::log(b.displacement_m / a.displacement_m));
+    double x_hi = std::max(std::abs(a.displacement_m), std::abs(b.displacement_m));
+    double error = slope * x_hi * du * du * du * logarithmic / 6.0;
+    if (error < best.error_m) best = {integral_of_interpolated(a, b, true), error};
+  }
+  return best;
 }
 
 bool refinable(const Margin& m) { return std::isfinite(m.lower_m) && std::isfinite(m.upper_m); }
@@ -177,8 +233,9 @@ Assessment assess(std::span<const Sample> samples) {
   a.backward = margins_of(direction(s, false));
   a.overall_m = a.error_estimate_m = 0.0;
   for (std::size_t i = 0; i + 1 < s.size(); ++i) {
-    a.overall_m += trapezoid(s[i], s[i + 1]);
-    a.error_estimate_m += interval_error(s, i);
+    Piece p = interval_piece(s, i);
+    a.overall_m += p.integral_m;
+    a.error_estimate_m += p.error_m;
   }
   return a;
 }
@@ -220,7 +277,7 @@ std::vector<double> next_displacements(std::span<const Sample> samples, std::spa
     // The largest errors first (ties from the left) until what is left is within the tolerance;
     // an interval a margin's points already split this round is not split again.
     std::vector<std::pair<double, std::size_t>> errors;
-    for (std::size_t i = 0; i + 1 < s.size(); ++i) errors.emplace_back(interval_error(s, i), i);
+    for (std::size_t i = 0; i + 1 < s.size(); ++i) errors.emplace_back(interval_piece(s, i).error_m, i);
     std::stable_sort(errors.begin(), errors.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     double left = a.error_estimate_m;
     for (const auto& [error, i] : errors) {

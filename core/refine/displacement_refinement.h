@@ -5,8 +5,9 @@
 // From the samples S(D) simulated so far it finds, per direction, the standing
 // margin (largest |D| that still stands the full t_end, counting outwards from
 // D = 0) and the fall-during-move margin (smallest |D| whose T <= 0), each as a
-// bracket between two sampled displacements, and the overall stability as the
-// trapezoid rule over every sample with an estimate of its remaining error.
+// bracket between two sampled displacements, and the overall stability over every
+// sample (the time to fall interpolated between falls after the move, linearly in
+// D or in ln |D|) with an estimate of its remaining error.
 // next_displacements() says where to simulate next so that both brackets shrink
 // below margin_tolerance_m and the error estimate below os_tolerance_m.
 // Everything is a function of the samples alone (no order, no history), and new
@@ -59,7 +60,7 @@ struct DirectionMargins {
 struct Assessment {
   DirectionMargins forward;   // D >= 0
   DirectionMargins backward;  // D <= 0 (magnitudes)
-  double overall_m = kUnknown;         // trapezoid rule over every sample
+  double overall_m = kUnknown;         // area under S(D) over every sample
   double error_estimate_m = kUnknown;  // estimated |overall_m - exact integral|
 };
 

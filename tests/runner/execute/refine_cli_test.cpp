@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/common/input_error.h"
+#include "core/refine/displacement_refinement.h"
 #include "results/overall.h"
 #include "results/store.h"
 #include "core/study/dry_profile.h"
@@ -130,8 +131,13 @@ TEST(RefinedSweep, WithoutRefinementTheGridResultsAreUnchanged) {
     EXPECT_EQ(a.overall()[i].stability.area_m, b.overall()[i].stability.area_m);
     EXPECT_EQ(a.overall()[i].stability.forward_m, b.overall()[i].stability.forward_m);
     EXPECT_EQ(b.overall()[i].refinement_simulations, 0);
-    // Off, the refined value is the grid's and the margins are those the grid brackets.
-    EXPECT_EQ(b.overall()[i].refined_m, b.overall()[i].stability.area_m);
+    // Off, the refined value is the refinement's rule over the grid alone (bit for bit) and the
+    // margins are those the grid brackets.
+    std::vector<refine::Sample> grid;
+    for (const results::TaskRecord& t : b.tasks())
+      if (t.definition.config_id == b.overall()[i].config_id)
+        grid.push_back({t.definition.displacement_m, t.result.stability_index, t.result.time_to_fall_s, t.result.fell});
+    EXPECT_EQ(b.overall()[i].refined_m, refine::assess(grid).overall_m);
     EXPECT_DOUBLE_EQ(b.overall()[i].margins.standing_forward_m, 0.05);
   }
 }
