@@ -10,6 +10,7 @@ using namespace SimTK;
 
 namespace {
 using Springs = std::vector<muscle::SrsSpring>;
+using ShortRange = std::vector<muscle::ShortRangeStiffness>;
 constexpr double kSwayMomentArm_m = 1e-3;  // below it a muscle does not act about the ankle
 
 void check_size(std::size_t given, int expected, const char* what) {
@@ -51,6 +52,8 @@ void MuscleForces::realizeTopology(State& state) const {
   // Inputs change only between simulations; changing them invalidates Dynamics.
   activations_ = state.allocateDiscreteVariable(subsystem_, Stage::Dynamics, new Value<Vector>(defaults));
   springs_ = state.allocateDiscreteVariable(subsystem_, Stage::Dynamics, new Value<Springs>(Springs(n)));
+  if (settings_.kind == MuscleKind::HillSrs)
+    short_range_ = state.allocateDiscreteVariable(subsystem_, Stage::Dynamics, new Value<ShortRange>(ShortRange(n)));
   if (has_fiber_states()) {
     Vector fibers(n);
     for (int m = 0; m < n; ++m) fibers[m] = system_.model().muscles[m].thelen.default_fiber_length;
@@ -160,9 +163,19 @@ void MuscleForces::set_srs_springs(State& state, const std::vector<muscle::SrsSp
   Value<Springs>::updDowncast(state.updDiscreteVariable(subsystem_, springs_)).upd() = springs;
 }
 
+void MuscleForces::set_short_range(State& state, const std::vector<muscle::ShortRangeStiffness>& springs) const {
+  if (settings_.kind != MuscleKind::HillSrs)
+    throw std::logic_error("MuscleForces: only Hill muscles with short-range stiffness have short-range springs");
+  check_size(springs.size(), muscle_count(), "set_short_range");
+  Value<ShortRange>::updDowncast(state.updDiscreteVariable(subsystem_, short_range_)).upd() = springs;
+}
+
 MuscleForces::Inputs MuscleForces::inputs(const State& state, bool with_feedback) const {
   Inputs in{&Value<Vector>::downcast(state.getDiscreteVariable(subsystem_, activations_)).get(),
             &Value<Springs>::downcast(state.getDiscreteVariable(subsystem_, springs_)).get(),
+            settings_.kind == MuscleKind::HillSrs
+                ? &Value<ShortRange>::downcast(state.getDiscreteVariable(subsystem_, short_range_)).get()
+                : nullptr,
             has_fiber_states() || has_activation_states() ? &state.getZ(subsystem_) : nullptr};
   if (with_feedback && has_reflex()) {
     in.delayed = &delayed_signals_.getValue(state);
@@ -192,6 +205,14 @@ MuscleOutput MuscleForces::compute(const State& state, const Inputs& in, const m
                                 : muscle::rigid_tendon_state(muscle.thelen, a, out.length_m, out.lengthening_speed_m_per_s);
   if (fiber_rate) *fiber_rate = out.hill.fiber_velocity_m_per_s;
   out.tension_N = out.hill.tendon_force_N;
+  if (in.short_range) {
+    // The Hill muscle runs underneath (its states as above); the spring carries
+    // the tension over the short range and hands it over beyond.
+    const muscle::ShortRangeStiffness& sr = (*in.short_range)[m];
+    out.short_range_weight = muscle::short_range_weight(sr, out.length_m).value;
+    out.tension_N = muscle::hill_srs_tension_N(sr, out.hill.activation, out.length_m, out.lengthening_speed_m_per_s,
+                                               out.hill.tendon_force_N);
+  }
   return out;
 }
 

@@ -1,18 +1,21 @@
 #pragma once
 // The model's muscles as one Simbody force element: every muscle's tension
 // along its path, either Thelen 2003 Hill-type muscles (compliant tendon: fibre
-// length is a continuous state; or rigid tendon) or short-range-stiffness (SRS)
-// path springs (method.md 3).
+// length is a continuous state; or rigid tendon), short-range-stiffness (SRS)
+// path springs (method.md 3), or Hill muscles whose tension is a short-range
+// spring's over the first stretch (core/muscle/hill_srs.h).
 //
 // Per-simulation inputs live in the State, so one system serves every task:
 // activations (discrete variable, or continuous states when activation dynamics
-// are on), fibre lengths (continuous states), SRS springs (discrete variable).
+// are on), fibre lengths (continuous states), SRS springs and short-range
+// springs (discrete variables).
 // The element itself holds nothing mutable once the topology is realized.
 #include <functional>
 #include <vector>
 
 #include "core/common/simbody.h"
 #include "core/control/feedback.h"
+#include "core/muscle/hill_srs.h"
 #include "core/muscle/srs.h"
 #include "core/muscle/thelen2003.h"
 #include "core/multibody/model_system.h"
@@ -23,6 +26,7 @@ namespace stancesweep::musculature {
 
 struct MuscleForceSettings {
   MuscleKind kind = MuscleKind::Hill;
+  // "Hill" in what follows: both Hill-based kinds (Hill, HillSrs).
   bool compliant_tendon = true;      // Hill only: false = rigid tendon
   bool activation_dynamics = false;  // Hill only: false = activations held at their set values
   // Hill only: delayed feedback on the set activations. When on, activation
@@ -44,7 +48,8 @@ struct MuscleOutput {
   double length_m = 0.0;
   double lengthening_speed_m_per_s = 0.0;
   double tension_N = 0.0;
-  muscle::ThelenState hill;  // Hill muscles only
+  muscle::ThelenState hill;  // Hill muscles only (with short-range stiffness: the Hill muscle underneath)
+  double short_range_weight = 0.0;  // HillSrs only: the short-range spring's share of the tension
 };
 
 class MuscleForces : public SimTK::Force::Custom::Implementation {
@@ -64,6 +69,8 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
   void set_fiber_lengths(SimTK::State& state, const std::vector<double>& fiber_lengths_m) const;
   // SRS muscles: the springs (stiffness, resting length, dissipation).
   void set_srs_springs(SimTK::State& state, const std::vector<muscle::SrsSpring>& springs) const;
+  // HillSrs muscles: the short-range springs, set from the Hill state at the start.
+  void set_short_range(SimTK::State& state, const std::vector<muscle::ShortRangeStiffness>& springs) const;
 
   MuscleOutput output(const SimTK::State& state, int muscle) const;
 
@@ -94,6 +101,7 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
   struct Inputs {
     const SimTK::Vector* held_activations;        // set activations (excitations with activation dynamics)
     const std::vector<muscle::SrsSpring>* springs;
+    const std::vector<muscle::ShortRangeStiffness>* short_range;
     const SimTK::Vector* z;                       // this element's continuous states, or null
     const SimTK::Vector* delayed = nullptr;       // stretch reflex: the delayed fibre signals
     const SimTK::Vector* reference = nullptr;     // the signals' baseline (set_reflex_reference)
@@ -106,15 +114,12 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
   double excitation(const Inputs& in, int muscle) const;
   // The reflex's sensed signals: normalised fibre lengths, then their rates (1/s).
   void fiber_signals(const SimTK::State& state, SimTK::Vector& out) const;
-  bool has_fiber_states() const { return settings_.kind == MuscleKind::Hill && settings_.compliant_tendon; }
-  bool has_reflex() const {
-    return settings_.kind == MuscleKind::Hill && settings_.feedback.kind == control::ControlKind::StretchReflex;
-  }
-  bool has_com_feedback() const {
-    return settings_.kind == MuscleKind::Hill && settings_.feedback.kind == control::ControlKind::ComFeedback;
-  }
+  bool hill_based() const { return settings_.kind == MuscleKind::Hill || settings_.kind == MuscleKind::HillSrs; }
+  bool has_fiber_states() const { return hill_based() && settings_.compliant_tendon; }
+  bool has_reflex() const { return hill_based() && settings_.feedback.kind == control::ControlKind::StretchReflex; }
+  bool has_com_feedback() const { return hill_based() && settings_.feedback.kind == control::ControlKind::ComFeedback; }
   bool has_activation_states() const {
-    return settings_.kind == MuscleKind::Hill && (settings_.activation_dynamics || settings_.feedback.on());
+    return hill_based() && (settings_.activation_dynamics || settings_.feedback.on());
   }
 
   const multibody::ModelSystem& system_;
@@ -123,7 +128,7 @@ class MuscleForces : public SimTK::Force::Custom::Implementation {
   SimTK::SubsystemIndex subsystem_;
   // Assigned once while the topology is realized, before any simulation starts.
   mutable SimTK::ZIndex fibers_, activation_states_;
-  mutable SimTK::DiscreteVariableIndex activations_, springs_, reflex_reference_;
+  mutable SimTK::DiscreteVariableIndex activations_, springs_, short_range_, reflex_reference_;
   SimTK::Measure_<SimTK::Vector>::Delay delayed_signals_;  // stretch reflex only
   ComSignal com_signal_;                                    // COM feedback only
   SimTK::Measure_<SimTK::Vector>::Delay delayed_com_;       // COM feedback only

@@ -184,16 +184,21 @@ InitialConditions initial_conditions(const StanceModel& model, const std::vector
     const model::Muscle& muscle = ms.model().muscles[m];
     const double length = model.muscles().paths()[m].length(s);
     muscle::ThelenState hill;
+    const bool hill_based = settings.kind != musculature::MuscleKind::Srs;
     if (settings.kind == musculature::MuscleKind::Srs || settings.compliant_tendon) {
       muscle::FiberEquilibrium eq = muscle::solve_fiber_equilibrium(muscle.thelen, activations[m], length, 0.0);
       if (eq.status != muscle::EquilibriumStatus::Converged)
         throw std::runtime_error(fmt::format("muscle {}: no fibre-tendon equilibrium at the initial posture ({})",
                                              muscle.name, eq.message));
       hill = muscle::compliant_tendon_state(muscle.thelen, activations[m], length, 0.0, eq.fiber_length_m);
-      if (settings.kind == musculature::MuscleKind::Hill) ic.fiber_lengths_m.push_back(eq.fiber_length_m);
+      if (hill_based) ic.fiber_lengths_m.push_back(eq.fiber_length_m);
+    } else if (settings.kind == musculature::MuscleKind::HillSrs) {
+      hill = muscle::rigid_tendon_state(muscle.thelen, activations[m], length, 0.0);  // the force it simulates
     }
     if (settings.kind == musculature::MuscleKind::Srs)
       ic.srs_springs.push_back(muscle::srs_spring_from_hill(muscle.thelen, hill, length, srs_gamma, srs_dissipation_s_per_m));
+    if (settings.kind == musculature::MuscleKind::HillSrs)
+      ic.short_range.push_back(muscle::short_range_from_hill(muscle.thelen, hill, length, srs_gamma, srs_dissipation_s_per_m));
   }
   return ic;
 }
@@ -210,6 +215,7 @@ State initial_state(const StanceModel& model, const InitialConditions& ic, doubl
   model.muscles().set_activations(s, ic.activations);
   if (!ic.fiber_lengths_m.empty()) model.muscles().set_fiber_lengths(s, ic.fiber_lengths_m);
   if (!ic.srs_springs.empty()) model.muscles().set_srs_springs(s, ic.srs_springs);
+  if (!ic.short_range.empty()) model.muscles().set_short_range(s, ic.short_range);
   if (!ic.joint_torques.empty()) {
     if (!model.joint_torques()) throw std::invalid_argument("joint torques given for a stance model without joint actuators");
     model.joint_torques()->set_torques(s, ic.joint_torques);

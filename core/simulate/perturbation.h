@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/muscle/hill_srs.h"
 #include "core/muscle/srs.h"
 #include "core/simulate/stance_model.h"
 #include "core/simulate/task_metrics.h"
@@ -21,10 +22,13 @@ struct InitialConditions {
   std::vector<double> fiber_lengths_m;         // compliant Hill muscles
   std::vector<muscle::SrsSpring> srs_springs;  // SRS muscles
   std::vector<double> joint_torques;           // the model's joint actuators (StanceModel::joint_torques), held constant; empty: zero
+  std::vector<muscle::ShortRangeStiffness> short_range{};  // Hill muscles with short-range stiffness
 };
 
 // Hill: fibres in fibre-tendon equilibrium at the posture (zero speed); SRS:
-// springs carrying the Hill muscle's force there (method.md 3.2). Throws
+// springs carrying the Hill muscle's force there (method.md 3.2); Hill with
+// short-range stiffness: both, the short-range springs set from the Hill state
+// (compliant or rigid tendon, as the model simulates it). Throws
 // std::runtime_error naming the muscle if an equilibrium cannot be found.
 InitialConditions initial_conditions(const StanceModel& model, const std::vector<double>& q,
                                      const std::vector<double>& activations, double srs_gamma,

@@ -14,7 +14,9 @@ namespace stancesweep::study {
 // How a task's muscles start from its level's activation set (method.md 5: every
 // muscle model starts with the same activations and the same forces).
 enum class InitialForces {
-  FibreEquilibrium,  // fibre-tendon equilibrium at the posture (rigid tendon: nothing to set)
+  // Fibre-tendon equilibrium at the posture (rigid tendon: nothing to set);
+  // with short-range stiffness, its springs from that Hill state.
+  FibreEquilibrium,
   SpringsAtHillForce,  // springs carrying the Hill force of the optimiser's tendon mode
 };
 
@@ -29,6 +31,8 @@ inline constexpr std::array kMuscleModelTable{
     MuscleModelEntry{"hill", "Hill-type (Thelen 2003) muscle-tendon units", musculature::MuscleKind::Hill,
                      InitialForces::FibreEquilibrium},
     MuscleModelEntry{"srs", "short-range-stiffness springs", musculature::MuscleKind::Srs, InitialForces::SpringsAtHillForce},
+    MuscleModelEntry{"hill-srs", "Hill-type muscle-tendon units with short-range stiffness over the first stretch",
+                     musculature::MuscleKind::HillSrs, InitialForces::FibreEquilibrium},
 };
 
 // A muscle model: its row of kMuscleModelTable. Ordered as the table lists them.
@@ -37,12 +41,14 @@ struct MuscleModel {
 
   static const MuscleModel Hill;
   static const MuscleModel Srs;
+  static const MuscleModel HillSrs;
 
   const MuscleModelEntry& entry() const { return kMuscleModelTable[index]; }
   auto operator<=>(const MuscleModel&) const = default;
 };
 inline constexpr MuscleModel MuscleModel::Hill{0};
 inline constexpr MuscleModel MuscleModel::Srs{1};
+inline constexpr MuscleModel MuscleModel::HillSrs{2};
 
 // Every muscle model, in table order (the order messages and docs list them).
 inline constexpr auto kMuscleModels = [] {
