@@ -208,10 +208,10 @@ MuscleOutput MuscleForces::compute(const State& state, const Inputs& in, const m
   if (in.short_range) {
     // The Hill muscle runs underneath (its states as above); the spring carries
     // the tension over the short range and hands it over beyond.
-    const muscle::ShortRangeStiffness& sr = (*in.short_range)[m];
-    out.short_range_weight = muscle::short_range_weight(sr, out.length_m).value;
-    out.tension_N = muscle::hill_srs_tension_N(sr, out.hill.activation, out.length_m, out.lengthening_speed_m_per_s,
-                                               out.hill.tendon_force_N);
+    const muscle::HillSrsForce f = muscle::hill_srs_force(muscle.thelen, (*in.short_range)[m], out.hill.activation,
+                                                          out.length_m, out.lengthening_speed_m_per_s, out.hill.tendon_force_N);
+    out.short_range_weight = f.weight;
+    out.tension_N = f.tension_N;
   }
   return out;
 }

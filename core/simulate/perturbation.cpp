@@ -198,7 +198,8 @@ InitialConditions initial_conditions(const StanceModel& model, const std::vector
     if (settings.kind == musculature::MuscleKind::Srs)
       ic.srs_springs.push_back(muscle::srs_spring_from_hill(muscle.thelen, hill, length, srs_gamma, srs_dissipation_s_per_m));
     if (settings.kind == musculature::MuscleKind::HillSrs)
-      ic.short_range.push_back(muscle::short_range_from_hill(muscle.thelen, hill, length, srs_gamma, srs_dissipation_s_per_m));
+      ic.short_range.push_back(muscle::short_range_from_hill(muscle.thelen, hill, length, settings.compliant_tendon, srs_gamma,
+                                                             srs_dissipation_s_per_m));
   }
   return ic;
 }

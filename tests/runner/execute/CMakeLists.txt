@@ -32,6 +32,9 @@ ss_add_test(test_execute_balance SOURCES balance_test.cpp LIBS ss_study_settings
 # Fall modes on the real physics, in cases whose mode is known (knees locked, all but the ankles locked).
 ss_add_test(test_execute_fall_mode SOURCES fall_mode_physics_test.cpp LIBS ss_study_settings ss_optimize ss_simulate ss_model stancesweep_simbody)
 ss_add_test(test_execute_refine_cli SOURCES refine_cli_test.cpp LIBS ss_execute_test_fixture ss_spec fmt::fmt LABELS concurrency)
+# Short-range stiffness on the Hill muscle (hill-srs) on the quick example's base level (real physics).
+ss_add_test(test_execute_hill_srs SOURCES hill_srs_physics_test.cpp
+            LIBS ss_study_settings ss_optimize ss_simulate ss_model stancesweep_simbody)
 # The stretch reflex on the quick example's Hill muscles (real physics).
 ss_add_test(test_execute_feedback SOURCES feedback_physics_test.cpp
             LIBS ss_study_settings ss_optimize ss_simulate ss_model stancesweep_simbody LABELS concurrency)
