@@ -270,6 +270,22 @@ std::span<const LevelDiagnosticMatrix> level_diagnostic_matrices() {
   return matrices;
 }
 
+std::vector<Annotation> muscle_group_annotations() {
+  const std::string g = kMuscleGroupsGroup;
+  return {
+      {g, "", "the flexor and extensor muscle groups of the hip, knee and ankle at each level's posture, as the study found them: one "
+              "row per level (as levels)"},
+      {g + "/" + kGroupNames, "", "the groups: joint_action, e.g. knee_extensors"},
+      {g + "/" + kLevelId, "", "the level of each row, as levels/level_id"},
+      {g + "/" + kMembership, "",
+       "1 where the muscle (columns as activations/muscle_names) belongs to the group (as group_names) at the level's posture, else 0"},
+      {g + "/" + kGroupPosture, "rad or m",
+       "the standing posture the groups were found at, the one the level's optimisation and simulations start from (columns as "
+       "coordinate_excursions/coordinate_names)"},
+      {g + "/" + kMinMomentArm, "m", "moment arms smaller than this count as not acting on the joint"},
+  };
+}
+
 std::vector<Annotation> annotations(bool keep_trajectories, const simulate::TrajectoryLayout& trajectories) {
   std::vector<Annotation> a{
       {"study", "", "what the study is: its specification and model (attributes and texts)"},

@@ -147,6 +147,17 @@ struct LevelDiagnosticMatrix {
 };
 std::span<const LevelDiagnosticMatrix> level_diagnostic_matrices();
 
+// /muscle_groups: the flexor/extensor groups of the hip, knee and ankle at
+// each level's posture (results/store_types.h, MuscleGroupsDefinition), rows
+// as /levels, muscles as /activations/muscle_names, coordinates as
+// /coordinate_excursions/coordinate_names. Written at creation; stores written
+// before it, or by a study that could not group the muscles, have none.
+inline constexpr const char* kMuscleGroupsGroup = "muscle_groups";
+inline constexpr const char* kGroupNames = "group_names";
+inline constexpr const char* kMembership = "membership";          // uint8 (levels, groups, muscles)
+inline constexpr const char* kGroupPosture = "posture";           // float64 (levels, coordinates)
+inline constexpr const char* kMinMomentArm = "min_moment_arm";    // float64 (1), m
+
 // /trajectories: one slab per task (same order as /tasks), NaN beyond each
 // task's sample_count.
 inline constexpr const char* kTrajectoriesGroup = "trajectories";
@@ -180,7 +191,10 @@ struct Annotation {
 inline constexpr const char* kUnitsAttribute = "units";
 inline constexpr const char* kDescriptionAttribute = "description";
 
-// Every group and dataset a store with these trajectories (or none) holds.
+// Those of /muscle_groups, when the store holds it.
+std::vector<Annotation> muscle_group_annotations();
+
+// Every group and dataset a store with these trajectories (or none) holds, but /muscle_groups.
 std::vector<Annotation> annotations(bool keep_trajectories, const simulate::TrajectoryLayout& trajectories);
 
 }  // namespace stancesweep::results::layout

@@ -97,6 +97,7 @@ StudyDefinition StoreContents::definition() const {
   study.coordinate_names = coordinate_names;
   study.keep_trajectories = keep_trajectories;
   study.trajectory_layout = trajectory_layout;
+  study.muscle_groups = muscle_groups;
   return study;
 }
 
@@ -185,6 +186,33 @@ void fill_swept_columns(StoreContents& c, const StudyDefinition& study, const st
   }
 }
 
+// The groups' rows are the levels in the store's order: a study hands them over
+// by level id (a merge gathers them from its shards), so they are put in order
+// here; a level without its row leaves the store without groups.
+MuscleGroupsDefinition ordered_groups(const StudyDefinition& study, const std::string& path) {
+  const MuscleGroupsDefinition& in = study.muscle_groups;
+  if (in.empty()) return {};
+  const std::size_t groups = in.group_names.size(), muscles = study.muscle_names.size(), coordinates = study.coordinate_names.size();
+  if (in.membership.size() != in.level_ids.size() * groups * muscles || in.posture_q.size() != in.level_ids.size() * coordinates)
+    throw InputError({path, 0, layout::kMuscleGroupsGroup},
+                     fmt::format("the muscle groups need {} levels x {} groups x {} muscles and {} coordinates per level", in.level_ids.size(),
+                                 groups, muscles, coordinates));
+  for (const std::string& name : in.group_names)
+    if (name.empty()) throw InputError({path, 0, layout::kMuscleGroupsGroup}, "a muscle group's name is empty");
+  std::unordered_map<std::string, std::size_t> rows = unique_index(in.level_ids, path, "muscle-group level");
+  MuscleGroupsDefinition out{in.group_names, {}, {}, {}, in.min_moment_arm_m};
+  for (const LevelDefinition& level : study.levels) {
+    auto it = rows.find(level.level_id);
+    if (it == rows.end()) return {};
+    out.level_ids.push_back(level.level_id);
+    auto m = in.membership.begin() + static_cast<std::ptrdiff_t>(it->second * groups * muscles);
+    out.membership.insert(out.membership.end(), m, m + static_cast<std::ptrdiff_t>(groups * muscles));
+    auto q = in.posture_q.begin() + static_cast<std::ptrdiff_t>(it->second * coordinates);
+    out.posture_q.insert(out.posture_q.end(), q, q + static_cast<std::ptrdiff_t>(coordinates));
+  }
+  return out;
+}
+
 void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::string& path) {
   for (std::size_t r = 0; r < study.tasks.size(); ++r) {
     const TaskDefinition& task = study.tasks[r];
@@ -230,6 +258,7 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
   c.has_level_diagnostics = true;
   for (const layout::LevelDiagnosticMatrix& m : layout::level_diagnostic_matrices())
     c.level_diagnostics.emplace_back(study.levels.size() * c.diagnostic_columns(m), kNotANumber);
+  c.muscle_groups = ordered_groups(study, path);
   c.keep_trajectories = study.keep_trajectories;
   if (c.keep_trajectories) c.trajectory_layout = study.trajectory_layout;
   return c;

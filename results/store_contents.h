@@ -36,6 +36,8 @@ struct StoreContents {
   std::size_t diagnostic_columns(const layout::LevelDiagnosticMatrix& m) const {
     return m.per_muscle ? muscle_names.size() : coordinate_names.size();
   }
+  // /muscle_groups as stored; empty when the store has none (written before it).
+  MuscleGroupsDefinition muscle_groups;
   bool keep_trajectories = false;
   // study/summary as stored (layout::kSummary); empty in stores written before it.
   std::vector<std::int64_t> summary;

@@ -162,6 +162,29 @@ void write_level_diagnostics(StoreFile& file, const StoreContents& c) {
     h5::create_dataset(group.get(), std::string(m.name), H5T_IEEE_F64LE, {c.levels.rows(), c.diagnostic_columns(m)}, &nan);
 }
 
+// Written once, complete: the groups are part of what the study is.
+void write_muscle_groups(StoreFile& file, const StoreContents& c) {
+  const MuscleGroupsDefinition& g = c.muscle_groups;
+  if (g.empty()) return;
+  h5::Handle group = h5::create_group(file.root(), layout::kMuscleGroupsGroup);
+  create_name_list(group.get(), layout::kGroupNames, g.group_names);
+  create_name_list(group.get(), layout::kLevelId, g.level_ids);
+  std::uint8_t outside = 0;
+  h5::Handle membership = h5::create_dataset(group.get(), layout::kMembership, H5T_STD_U8LE,
+                                             {g.level_ids.size(), g.group_names.size(), c.muscle_names.size()}, &outside);
+  if (!g.membership.empty()) h5::write_whole(membership.get(), H5T_NATIVE_UINT8, g.membership.data());
+  double nan = kNotANumber;
+  h5::Handle posture = h5::create_dataset(group.get(), layout::kGroupPosture, H5T_IEEE_F64LE, {g.level_ids.size(), c.coordinate_names.size()}, &nan);
+  if (!g.posture_q.empty()) h5::write_whole(posture.get(), H5T_NATIVE_DOUBLE, g.posture_q.data());
+  h5::Handle arm = h5::create_dataset(group.get(), layout::kMinMomentArm, H5T_IEEE_F64LE, {1}, &nan);
+  h5::write_whole(arm.get(), H5T_NATIVE_DOUBLE, &g.min_moment_arm_m);
+  for (const layout::Annotation& a : layout::muscle_group_annotations()) {
+    h5::Handle object = a.path == layout::kMuscleGroupsGroup ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
+    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
+    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
+  }
+}
+
 void write_trajectory_structure(StoreFile& file, const StoreContents& c) {
   h5::Handle group = h5::create_group(file.root(), layout::kTrajectoriesGroup);
   const simulate::TrajectoryLayout& t = c.trajectory_layout;
@@ -220,6 +243,7 @@ std::uint64_t estimated_file_bytes(const StoreContents& c) {
   bytes += c.swept_keys.size() * c.configs.rows() * layout::kSweptValueBytes;
   bytes += 2 * 8 * c.activations.size() + 2 * 8 * c.excursions.size();
   for (const std::vector<double>& m : c.level_diagnostics) bytes += 8 * m.size();
+  bytes += c.muscle_groups.membership.size() + 8 * c.muscle_groups.posture_q.size();
   return bytes + trajectory_bytes(c);
 }
 
@@ -233,6 +257,7 @@ void write_structure(StoreFile& file, const StoreContents& c, const std::string&
   write_activations(file, c);
   write_excursions(file, c);
   write_level_diagnostics(file, c);
+  write_muscle_groups(file, c);
   create_summary(file, c);
   if (c.keep_trajectories) write_trajectory_structure(file, c);
   annotate(file, c);

@@ -243,6 +243,24 @@ void read_level_diagnostics(StoreFile& file, StoreContents& c) {
     read_matrix(file, group + "/" + std::string(m.name), c.levels.rows(), c.diagnostic_columns(m), c.level_diagnostics.emplace_back());
 }
 
+// Absent from stores written before it: the report then says how it finds the groups (docs/report.md).
+void read_muscle_groups(StoreFile& file, StoreContents& c) {
+  const std::string group = layout::kMuscleGroupsGroup;
+  if (!h5::has_object(file.root(), group)) return;
+  MuscleGroupsDefinition& g = c.muscle_groups;
+  g.group_names = read_name_list(file, group + "/" + layout::kGroupNames);
+  g.level_ids = read_names(file, group + "/" + layout::kLevelId, c.levels.rows());
+  if (g.level_ids != c.levels.strings("level_id"))
+    reject(file.path(), "/" + group + "/" + layout::kLevelId, "does not list the levels of /levels in the same order");
+  g.membership.assign(c.levels.rows() * g.group_names.size() * c.muscle_names.size(), 0);
+  h5::read_whole(checked_dataset(file, group + "/" + layout::kMembership, {c.levels.rows(), g.group_names.size(), c.muscle_names.size()},
+                                 H5T_INTEGER),
+                 H5T_NATIVE_UINT8, g.membership.data());
+  read_matrix(file, group + "/" + layout::kGroupPosture, c.levels.rows(), c.coordinate_names.size(), g.posture_q);
+  h5::read_whole(checked_dataset(file, group + "/" + layout::kMinMomentArm, {1}, H5T_FLOAT), H5T_NATIVE_DOUBLE, &g.min_moment_arm_m);
+  if (g.group_names.empty()) reject(file.path(), "/" + group + "/" + layout::kGroupNames, "lists no group");
+}
+
 // The layout is read from the datasets' shapes, then every dataset is checked against it.
 void read_trajectory_layout(StoreFile& file, StoreContents& c) {
   std::string group = layout::kTrajectoriesGroup;
@@ -287,6 +305,7 @@ StoreContents load_contents(StoreFile& file) {
     read_activations(file, c);
     read_excursions(file, c);
     read_level_diagnostics(file, c);
+    read_muscle_groups(file, c);
     read_trajectory_layout(file, c);
     return c;
   } catch (const h5::Error& e) {

@@ -43,6 +43,30 @@ struct TaskDefinition {
   bool refined = false;  // added by the refinement of the displacement axis, not on the user's grid
 };
 
+// The flexor/extensor groups of the hip, knee and ankle at each level's
+// posture, as the compiled study found them (core/study/muscle_groups.h), kept
+// so the report never poses the model (/muscle_groups). Empty in stores
+// written before them, and when the study could not tell.
+struct MuscleGroupsDefinition {
+  std::vector<std::string> group_names;  // "hip_flexors", ...: joint, '_', action
+  std::vector<std::string> level_ids;    // the rows, as StudyDefinition::levels
+  // level_ids x group_names x StudyDefinition::muscle_names, row-major: 1 where
+  // the muscle belongs to the group at that level's posture, else 0.
+  std::vector<std::uint8_t> membership;
+  // level_ids x StudyDefinition::coordinate_names, row-major: the posture they were found at (rad or m).
+  std::vector<double> posture_q;
+  double min_moment_arm_m = std::numeric_limits<double>::quiet_NaN();  // smaller counts as not acting on the joint
+  bool empty() const { return group_names.empty(); }
+  // The members of group `g` at level row `level`, in muscle order.
+  std::vector<std::string> members(std::size_t level, std::size_t g, const std::vector<std::string>& muscle_names) const {
+    std::vector<std::string> out;
+    const std::size_t muscles = muscle_names.size();
+    for (std::size_t m = 0; m < muscles; ++m)
+      if (membership.at((level * group_names.size() + g) * muscles + m) != 0) out.push_back(muscle_names[m]);
+    return out;
+  }
+};
+
 struct Provenance {
   std::string spec_file;       // as given on the command line
   std::string spec_text;       // the specification file, unchanged
@@ -66,6 +90,7 @@ struct StudyDefinition {
   std::vector<std::string> coordinate_names;  // columns of /coordinate_excursions, in the model's order
   bool keep_trajectories = false;
   simulate::TrajectoryLayout trajectory_layout;  // used when keep_trajectories
+  MuscleGroupsDefinition muscle_groups;  // empty: none stored
 };
 
 // ---- What the stages produce (committed in batches) ----

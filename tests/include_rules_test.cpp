@@ -21,10 +21,11 @@ struct Include {
   std::string target;  // as written between the quotes
 };
 
-// Every project include ("...") of the C++ files under `room`.
-std::vector<Include> includes_of(const std::string& room) {
+// Every project include ("...") of the C++ files under `room`; with `system`,
+// the <...> ones as well.
+std::vector<Include> includes_of(const std::string& room, bool system = false) {
   const fs::path root = source_path("");
-  const std::regex include(R"re(^\s*#\s*include\s*"([^"]+)")re");
+  const std::regex include(system ? R"re(^\s*#\s*include\s*["<]([^">]+)[">])re" : R"re(^\s*#\s*include\s*"([^"]+)")re");
   std::vector<Include> out;
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(root / room)) {
     const std::string ext = e.path().extension().string();
@@ -51,17 +52,21 @@ TEST(IncludeRules, CoreIncludesOnlyCore) {
 
 TEST(IncludeRules, ResultsIncludesNoRunnerAndOfCoreOnlyWhatItStoresOrDraws) {
   // The metric types and their descriptor tables, the refinement and overall
-  // stability it derives, and for the report the model and trajectory types.
+  // stability it derives, and the trajectory type it stores.
   const std::vector<std::string> allowed{"results/", "core/common/", "core/refine/", "core/optimize/level_metrics.h",
-                                         "core/simulate/task_metrics.h", "core/simulate/trajectory.h", "core/model/model.h"};
-  // The report's muscle grouping still poses the model itself (docs/architecture.md).
-  const std::vector<std::string> grouping{"core/path/geometry_path.h", "core/rig/anatomy.h"};
+                                         "core/simulate/task_metrics.h", "core/simulate/trajectory.h"};
   std::vector<Include> all = includes_of("results");
   ASSERT_GT(all.size(), 50u);
-  for (const Include& i : all) {
-    if (i.file == "results/report/muscle_groups.cpp" && starts_with_any(i.target, grouping)) continue;
-    EXPECT_TRUE(starts_with_any(i.target, allowed)) << i.file << " includes " << i.target;
-  }
+  for (const Include& i : all) EXPECT_TRUE(starts_with_any(i.target, allowed)) << i.file << " includes " << i.target;
+}
+
+TEST(IncludeRules, TheReportReadsTheStoreOnlyNeverTheModelOrSimbody) {
+  // The muscle groups come from the store; posing the model is core's (core/study/muscle_groups.h).
+  const std::vector<std::string> forbidden{"core/model/", "core/multibody/", "core/path/", "core/rig/", "core/study/",
+                                           "core/common/simbody.h", "Simbody.h", "SimTK", "simbody/"};
+  std::vector<Include> all = includes_of("results/report", true);
+  ASSERT_GT(all.size(), 20u);
+  for (const Include& i : all) EXPECT_FALSE(starts_with_any(i.target, forbidden)) << i.file << " includes " << i.target;
 }
 
 TEST(IncludeRules, CoreStudyKnowsNoSpecificationOrPlan) {

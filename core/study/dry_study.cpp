@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -15,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
+#include "core/rig/posture.h"
 #include "core/simulate/stability.h"
 #include "core/study/dry_profile.h"
 #include "core/study/settings.h"
@@ -182,7 +185,12 @@ class DryStudy final : public Study {
         timings_(timings_of(study)),
         variants_(study.variants.size()),
         keep_trajectories_(study.keep_trajectories),
-        layout_(dry_layout(study, model, timings_)) {}
+        layout_(dry_layout(study, model, timings_)),
+        model_(model),
+        groupings_(study.variants.size()) {
+    for (const auto& [id, level] : study.levels) level_variants_.emplace(id, level.variant);
+    for (const VariantSettings& v : study.variants) postures_.push_back(v.posture);
+  }
 
   std::size_t variants_compiled() const override { return variants_; }
   const simulate::TrajectoryLayout& layout() const override { return layout_; }
@@ -194,6 +202,27 @@ class DryStudy final : public Study {
     LevelOutcome out = level_outcome(level);
     out.wall_time_s = seconds_since(start);
     return out;
+  }
+
+  // The real grouping rule at the variant's nominal posture (no equilibrium is
+  // solved), found when first asked: building the model's geometry is the one
+  // Simbody cost of the dry physics, paid only by a caller that stores the groups.
+  MuscleGrouping muscle_grouping(const std::string& level_id) const override {
+    auto it = level_variants_.find(level_id);
+    if (it == level_variants_.end()) throw std::invalid_argument(fmt::format("dry physics: level {} is not in the plan", level_id));
+    std::lock_guard lock(grouping_mutex_);
+    std::optional<MuscleGrouping>& grouping = groupings_[it->second];
+    if (!grouping) {
+      const PostureSettings& p = postures_[it->second];
+      grouping.emplace();
+      try {
+        grouping->posture_q = rig::initial_posture(model_, p.preset, p.overrides_deg_or_m);
+        grouping->groups = muscle_groups(model_, grouping->posture_q);
+      } catch (const InputError&) {
+        grouping->groups.clear();  // a test model without the anatomy's joints: no groups
+      }
+    }
+    return *grouping;
   }
 
   TaskOutcome simulate(const Config& config, const LevelOutcome& level, double displacement_m,
@@ -323,6 +352,11 @@ class DryStudy final : public Study {
   std::size_t variants_;
   bool keep_trajectories_;
   simulate::TrajectoryLayout layout_;
+  model::Model model_;
+  std::map<std::string, std::size_t, std::less<>> level_variants_;
+  std::vector<PostureSettings> postures_;  // per variant
+  mutable std::mutex grouping_mutex_;
+  mutable std::vector<std::optional<MuscleGrouping>> groupings_;  // per variant, once asked
 };
 
 }  // namespace

@@ -166,6 +166,8 @@ StancePhysics::StancePhysics(const VariantSettings& variant, const model::Model&
     posture_ = optimize::stance_posture(*reference_, equilibrium_.q);
   }
   layout_ = layout_for(variant.perturbation_duration_s);
+  // On the imported model, not the stance model, whose locked coordinates have no mobility to take a moment arm about.
+  grouping_ = {muscle_groups(model, equilibrium_.q), equilibrium_.q};
 }
 
 void StancePhysics::build_models(const VariantSettings& variant, const model::Model& model,
@@ -416,6 +418,10 @@ class StanceStudy final : public Study {
     count_optimisation();
     const LevelPlan& l = find(levels_, level.level_id, "level");
     return variants_[l.variant]->optimise(level, l.settings);
+  }
+
+  MuscleGrouping muscle_grouping(const std::string& level_id) const override {
+    return variants_.at(find(levels_, level_id, "level").variant)->muscle_grouping(level_id);
   }
 
   TaskOutcome simulate(const Config& config, const LevelOutcome& level, double displacement_m,

@@ -42,6 +42,8 @@ class StancePhysics final : public Study {
   TaskOutcome simulate(const Config& config, const LevelOutcome& level, double displacement_m,
                        const std::atomic<bool>& should_stop) const override;
   std::size_t variants_compiled() const override { return 1; }
+  // At posture_q(), whatever the level (one variant, one posture).
+  MuscleGrouping muscle_grouping(const std::string&) const override { return grouping_; }
 
   // A level's coactivation settings with their coordinates found on the model.
   ResolvedLevel level_settings(const CoactivationSettings& coactivation) const;
@@ -105,6 +107,7 @@ class StancePhysics final : public Study {
   std::array<std::vector<int>, 4> joint_coordinates_;  // hip, knee, ankle flexion, lumbar extension: the reported stiffness
   simulate::IntegrationSettings integration_;
   simulate::TrajectoryLayout layout_;
+  MuscleGrouping grouping_;  // at posture_q()
 };
 
 }  // namespace stancesweep::study

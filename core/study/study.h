@@ -16,6 +16,7 @@
 #include "core/simulate/task_metrics.h"
 #include "core/simulate/trajectory.h"
 #include "core/model/model.h"
+#include "core/study/muscle_groups.h"
 #include "core/study/plan_types.h"
 
 namespace stancesweep::study {
@@ -35,6 +36,13 @@ struct LevelOutcome : optimize::LevelMetrics {
 };
 
 // Result of one perturbation simulation: its metrics and how it went.
+// The flexor/extensor groups of a level's variant (muscle_groups.h) and the
+// posture they were found at.
+struct MuscleGrouping {
+  std::vector<MuscleGroup> groups;  // empty when the study cannot tell
+  std::vector<double> posture_q;    // one per model coordinate (rad or m)
+};
+
 struct TaskOutcome : simulate::TaskMetrics {
   bool ok = false;            // false: the task failed (error says why); the sweep goes on
   std::string error;
@@ -54,6 +62,12 @@ class Study {
   // A task: `config` at `displacement_m` from its level's outcome; returns soon after `should_stop` is raised.
   virtual TaskOutcome simulate(const Config& config, const LevelOutcome& level, double displacement_m,
                                const std::atomic<bool>& should_stop) const = 0;
+
+  // The muscle groups at the standing posture of the level's variant: the
+  // posture its optimisation and every simulation start from. Stored with the
+  // study, so the report reads them instead of posing the model.
+  // std::invalid_argument for a level the study was not compiled for.
+  virtual MuscleGrouping muscle_grouping(const std::string& level_id) const = 0;
 
   // What the physics built and ran, so tests can prove the sharing of the plan's
   // stages: one compiled variant per plan variant (shared by every thread and

@@ -1,36 +1,15 @@
 #pragma once
-// Flexor and extensor groups of the hip, knee and ankle, from the model's own
-// geometry: a muscle belongs to a joint's flexors when, at the initial posture,
-// its moment arm r = -dl/dq about that joint's coordinate (either leg) has the
-// sign of flexion and is larger than a threshold; to the extensors when it has
-// the opposite sign. Bi-articular muscles belong to a group at each joint they
-// cross (the gastrocnemii are knee flexors and ankle extensors).
-//
-// gait2354's sign conventions (rig::Anatomy names the coordinates):
-//   hip_flexion   positive = flexion
-//   knee_angle    positive = extension (flexed knees are negative: -16 deg at stance)
-//   ankle_angle   positive = dorsiflexion, counted as ankle flexion; plantarflexors
-//                 (soleus, gastrocnemii) are the ankle extensors
+// The flexor/extensor muscle groups as the report shows them. The compiled
+// study finds them at the posture the sweep used (core/study/muscle_groups.h)
+// and the store keeps them (/muscle_groups), so the report only reads them;
+// for a store written before that, the caller hands them in (docs/report.md).
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "core/model/model.h"
+#include "results/store_types.h"
 
 namespace stancesweep::results::report {
-
-// A joint's flexion coordinates (both legs) and the sign flexion has on them.
-struct JointConvention {
-  std::string joint;  // "hip", "knee", "ankle"
-  std::vector<std::string> coordinates;
-  double flexion_sign = 1.0;  // +1: positive q is flexion; -1: positive q is extension
-};
-
-// hip_flexion +1, knee_angle -1, ankle_angle +1, both legs (gait2354).
-std::vector<JointConvention> gait2354_conventions();
-
-// Moment arms below this (m) are treated as "does not act on the joint", so a
-// path passing within millimetres of a joint centre is not counted.
-inline constexpr double kMinGroupMomentArm_m = 1e-3;
 
 struct MuscleGroup {
   std::string joint;                 // "hip", "knee", "ankle"
@@ -43,17 +22,16 @@ struct MuscleGroup {
 // What the report knows about the groups: the groups, or why there are none.
 struct MuscleGroupsInfo {
   std::vector<MuscleGroup> groups;
+  std::string source;       // "store" (muscle_groups) or "model" (posed by the caller, for an older store)
   std::string model_file;   // the model they come from
-  std::string posture;      // how the initial posture was set, as the page says it
+  std::string posture;      // the posture they were found at, as the page says it
   std::string unavailable;  // non-empty: why there are no groups (model not found ...)
   std::string warning;      // e.g. the model file is not the one the study ran
 };
 
-// Six groups: hip, knee, ankle, each flexors then extensors. `posture_q` holds
-// one value per model coordinate (rad or m), e.g. from rig::initial_posture.
-// A convention coordinate the model lacks is an InputError naming it.
-std::vector<MuscleGroup> muscle_groups(const model::Model& model, const std::vector<double>& posture_q,
-                                       const std::vector<JointConvention>& conventions = gait2354_conventions(),
-                                       double min_moment_arm_m = kMinGroupMomentArm_m);
+// The groups the store holds: those of its first level, with a warning when
+// another level's differ (a variant standing in another posture). nullopt
+// when the store holds none.
+std::optional<MuscleGroupsInfo> stored_muscle_groups(const StudyDefinition& study);
 
 }  // namespace stancesweep::results::report

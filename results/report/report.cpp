@@ -67,7 +67,8 @@ ordered_json groups_json(const MuscleGroupsInfo& info) {
   ordered_json groups = ordered_json::array();
   for (const MuscleGroup& g : info.groups)
     groups.push_back({{"key", g.key()}, {"joint", g.joint}, {"action", g.action}, {"muscles", g.muscles}});
-  return {{"model_file", info.model_file},
+  return {{"source", info.source},
+          {"model_file", info.model_file},
           {"posture", info.posture},
           {"unavailable", info.unavailable},
           {"warning", info.warning},
@@ -143,7 +144,9 @@ Report build_report(const std::vector<const Store*>& stores, ReportOptions optio
   for (const Store* store : stores)
     if (store->definition().provenance.spec_sha256 == r.study.definition.provenance.spec_sha256) parts.push_back(store);
   r.balance = choose_balance_task(parts, r.study, options.balance_task_id);
-  r.muscle_groups = std::move(options.muscle_groups);
+  // The store's own groups; the caller's only for a store written before the store kept them.
+  std::optional<MuscleGroupsInfo> stored = stored_muscle_groups(r.study.definition);
+  r.muscle_groups = stored ? std::move(*stored) : std::move(options.muscle_groups);
   r.generator_version = std::move(options.generator_version);
   r.figures = {stability_figure(r.study),
                stability_heat_figure(axes),

@@ -17,7 +17,9 @@ namespace stancesweep::results::report {
 
 struct ReportOptions {
   std::optional<std::int64_t> balance_task_id;  // unset: the first task that fell
-  MuscleGroupsInfo muscle_groups;               // computed by the caller, which knows the model
+  // For a store without muscle_groups (written before the store kept them):
+  // found by the caller, which may read the model; a store's own come first.
+  MuscleGroupsInfo muscle_groups;
   std::string generator_version;                // of the stancesweep writing the report
   // The axes of the axis figures by name (axes.h), empty for the defaults.
   std::string x_axis, group_axis, heatmap_axes;  // heatmap_axes: "X,Y"

@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <set>
 
 #include "core/common/input_error.h"
 #include "results/merge.h"
@@ -22,6 +23,35 @@ struct MergeCommandOptions {
   bool partial = false;
 };
 
+// The shards' muscle groups, gathered by level (each shard holds those of its
+// own levels); the merged store keeps them when every level's are there.
+results::MuscleGroupsDefinition gathered_groups(const std::vector<std::string>& shard_files) {
+  results::MuscleGroupsDefinition all;
+  std::set<std::string> seen;
+  for (const std::string& path : shard_files) {
+    results::MuscleGroupsDefinition g;
+    try {
+      g = results::Store::open(path, results::Store::Access::ReadOnly).definition().muscle_groups;
+    } catch (const InputError&) {
+      continue;  // merge_stores says what is wrong with it (or, with --partial, leaves its work pending)
+    }
+    if (g.empty()) continue;
+    if (!all.empty() && g.group_names != all.group_names) return {};
+    const std::size_t per_level_membership = g.membership.size() / g.level_ids.size(), per_level_q = g.posture_q.size() / g.level_ids.size();
+    all.group_names = g.group_names;
+    all.min_moment_arm_m = g.min_moment_arm_m;
+    for (std::size_t l = 0; l < g.level_ids.size(); ++l) {
+      if (!seen.insert(g.level_ids[l]).second) continue;
+      all.level_ids.push_back(g.level_ids[l]);
+      auto m = g.membership.begin() + static_cast<std::ptrdiff_t>(l * per_level_membership);
+      all.membership.insert(all.membership.end(), m, m + static_cast<std::ptrdiff_t>(per_level_membership));
+      auto q = g.posture_q.begin() + static_cast<std::ptrdiff_t>(l * per_level_q);
+      all.posture_q.insert(all.posture_q.end(), q, q + static_cast<std::ptrdiff_t>(per_level_q));
+    }
+  }
+  return all;
+}
+
 // The whole study the first shard belongs to, as a one-machine run's store
 // defines it: its specification planned again, under the shards' provenance.
 results::StudyDefinition whole_study_of(const std::string& shard_path) {
@@ -38,7 +68,9 @@ results::StudyDefinition whole_study_of(const std::string& shard_path) {
 int merge_shards(const MergeCommandOptions& o) {
   results::MergeOptions options;
   options.partial = o.partial;
-  results::MergeSummary summary = results::merge_stores(o.out_file, whole_study_of(o.shard_files.front()), o.shard_files, options);
+  results::StudyDefinition whole = whole_study_of(o.shard_files.front());
+  whole.muscle_groups = gathered_groups(o.shard_files);
+  results::MergeSummary summary = results::merge_stores(o.out_file, whole, o.shard_files, options);
   spdlog::info("merged {} shard stores into {}: {} levels and {} tasks", o.shard_files.size(), o.out_file, summary.levels_committed,
                summary.tasks_committed);
   if (summary.levels_missing + summary.tasks_missing > 0)

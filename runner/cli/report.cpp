@@ -11,6 +11,7 @@
 #include "core/common/input_error.h"
 #include "core/model/osim_reader.h"
 #include "core/rig/posture.h"
+#include "core/study/muscle_groups.h"
 #include "runner/cli/commands.h"
 #include "runner/cli/exit_codes.h"
 #include "runner/cli/task_selector.h"
@@ -39,8 +40,9 @@ std::string posture_description(const spec::ModelSection& m) {
   return text;
 }
 
-// The muscle groups at the study's initial posture: the model the store names
-// (or --model) and the posture of the store's effective specification.
+// For a store written before it kept the muscle groups: the groups at the
+// study's initial posture, posing the model the store names (or --model) at the
+// posture of the store's effective specification (docs/report.md).
 report::MuscleGroupsInfo groups_from_model(const results::Provenance& p, const std::string& store_path, const std::string& model_path) {
   model::Model model = model::read_osim_file(model_path);
   std::string absolute_model = std::filesystem::absolute(model_path).string();
@@ -48,7 +50,9 @@ report::MuscleGroupsInfo groups_from_model(const results::Provenance& p, const s
   // ran; pointing it at the file found now lets it be read wherever that is.
   spec::SweepSpec spec = spec::read_spec_text(p.effective_toml, store_path + ": study/effective_toml", {"model.file=" + absolute_model});
   report::MuscleGroupsInfo info;
-  info.groups = report::muscle_groups(model, rig::initial_posture(model, spec.model.posture, spec.model.posture_overrides));
+  for (const study::MuscleGroup& g : study::muscle_groups(model, rig::initial_posture(model, spec.model.posture, spec.model.posture_overrides)))
+    info.groups.push_back({g.joint, g.action, g.muscles});
+  info.source = "model";
   info.model_file = model_path;
   info.posture = posture_description(spec.model);
   if (spec::sha256_hex_of_file(model_path) != p.model_sha256)
@@ -59,11 +63,17 @@ report::MuscleGroupsInfo groups_from_model(const results::Provenance& p, const s
 }
 
 report::MuscleGroupsInfo muscle_groups_for(const results::Store& store, const std::string& requested_model) {
-  results::Provenance p = store.definition().provenance;
-  if (!requested_model.empty()) {
-    if (!std::filesystem::is_regular_file(requested_model)) throw InputError({requested_model, 0, "--model"}, "model file not found");
-    return groups_from_model(p, store.path(), requested_model);
+  results::StudyDefinition definition = store.definition();
+  const results::Provenance& p = definition.provenance;
+  if (!requested_model.empty() && !std::filesystem::is_regular_file(requested_model))
+    throw InputError({requested_model, 0, "--model"}, "model file not found");
+  if (!definition.muscle_groups.empty()) {
+    // build_report reads the store's own: the model is not opened.
+    if (!requested_model.empty())
+      spdlog::warn("--model {} is not used: {} holds the muscle groups the sweep found", requested_model, store.path());
+    return {};
   }
+  if (!requested_model.empty()) return groups_from_model(p, store.path(), requested_model);
   report::MuscleGroupsInfo info;
   if (!std::filesystem::is_regular_file(p.model_file)) {
     info.unavailable = fmt::format("the study's model file {} is not there now; pass --model FILE to name it", p.model_file);
@@ -118,7 +128,8 @@ void add_report_command(CLI::App& app, Action& action) {
   cmd->add_option("--group", o->group_axis, "Axis with one line per value in the overall-stability figure (default: muscle_model)");
   cmd->add_option("--heatmap", o->heatmap_axes,
                   "X,Y: the two axes of the overall-stability heat map (default: --x and the first other axis with several values)");
-  cmd->add_option("--model", o->model_file, "Model file for the muscle groups, when the one the store names has moved");
+  cmd->add_option("--model", o->model_file,
+                  "Model file for the muscle groups of a store written before stores kept them, when the one the store names has moved");
   cmd->callback([&action, o] { action = [o] { return run_report(*o); }; });
 }
 

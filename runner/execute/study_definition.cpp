@@ -53,7 +53,43 @@ results::LevelDefinition level_definition(const spec::SweepSpec& spec, const pla
   return d;
 }
 
+// The study's groups at each level's posture, as the store keeps them; none
+// when the study cannot group a level's muscles.
+results::MuscleGroupsDefinition muscle_groups_of(const plan::Plan& plan, const study::Study& physics,
+                                                 const std::vector<std::string>& muscle_names,
+                                                 const std::vector<std::string>& coordinate_names) {
+  std::map<std::string, std::size_t> muscle_index;
+  for (std::size_t m = 0; m < muscle_names.size(); ++m) muscle_index.emplace(muscle_names[m], m);
+  results::MuscleGroupsDefinition out;
+  out.min_moment_arm_m = study::kMinGroupMomentArm_m;
+  for (const plan::Level& level : plan.levels) {
+    study::MuscleGrouping grouping = physics.muscle_grouping(level.level_id);
+    std::vector<std::string> names;
+    for (const study::MuscleGroup& g : grouping.groups) names.push_back(g.key());
+    if (names.empty() || (!out.group_names.empty() && names != out.group_names)) return {};
+    out.group_names = names;
+    out.level_ids.push_back(level.level_id);
+    for (const study::MuscleGroup& g : grouping.groups) {
+      std::vector<std::uint8_t> row(muscle_names.size(), 0);
+      for (const std::string& muscle : g.muscles) row.at(muscle_index.at(muscle)) = 1;
+      out.membership.insert(out.membership.end(), row.begin(), row.end());
+    }
+    if (grouping.posture_q.size() == coordinate_names.size())
+      out.posture_q.insert(out.posture_q.end(), grouping.posture_q.begin(), grouping.posture_q.end());
+    else
+      out.posture_q.insert(out.posture_q.end(), coordinate_names.size(), results::kNotANumber);
+  }
+  return out;
+}
+
 }  // namespace
+
+results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan, const study::Study& physics,
+                                               const std::string& tool_version) {
+  results::StudyDefinition study = make_study_definition(spec, plan, physics.layout(), tool_version);
+  study.muscle_groups = muscle_groups_of(plan, physics, study.muscle_names, study.coordinate_names);
+  return study;
+}
 
 results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan,
                                                const simulate::TrajectoryLayout& layout, const std::string& tool_version) {

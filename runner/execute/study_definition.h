@@ -16,6 +16,10 @@ namespace stancesweep::execute {
 // unreadable model file is an InputError), and `tool_version`.
 results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan,
                                                const simulate::TrajectoryLayout& layout, const std::string& tool_version);
+// The same with the layout of `physics` and its muscle groups at each level's
+// posture (study::Study::muscle_grouping), so the store keeps them.
+results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan, const study::Study& physics,
+                                               const std::string& tool_version);
 
 // Per-muscle values the outcome leaves empty (a failed level's activations)
 // become `muscle_count` NaNs, as the store holds them.

@@ -81,6 +81,9 @@ TEST(StoreExtend, KeepsEveryCommittedResultAndAddsPendingRows) {
   EXPECT_EQ(store.task_counts().total - store.task_counts().pending, o.committed.size());
   EXPECT_EQ(store.task(test::task_id_for("srs-k450", -0.2)).state.status, RowStatus::Pending);
   EXPECT_TRUE(store.writable());
+  // The muscle groups are the extended study's, one row per level, the new one included.
+  EXPECT_EQ(store.definition().muscle_groups.level_ids, wider.muscle_groups.level_ids);
+  EXPECT_EQ(store.definition().muscle_groups.membership, wider.muscle_groups.membership);
   TaskResult more = test::result_for(wider, wider.tasks.back());
   store.commit_tasks(std::span(&more, 1));
   EXPECT_EQ(store.task(more.task_id).state.commit_count, 1);

@@ -34,6 +34,14 @@ results::StudyDefinition make_study(const StudyShape& shape) {
   study.coordinate_names = {"knee_angle_r", "pelvis_tx", "lumbar_extension"};
   study.keep_trajectories = shape.keep_trajectories;
   study.trajectory_layout = {{"knee_angle_r", "pelvis_tx"}, study.muscle_names, 4, shape.max_samples, true};
+  // Knee groups at each level's posture: gasmed flexes, vasti extend; the posture is the level's row number.
+  study.muscle_groups.group_names = {"knee_flexors", "knee_extensors"};
+  study.muscle_groups.min_moment_arm_m = 1e-3;
+  for (std::size_t l = 0; l < study.levels.size(); ++l) {
+    study.muscle_groups.level_ids.push_back(study.levels[l].level_id);
+    study.muscle_groups.membership.insert(study.muscle_groups.membership.end(), {0, 1, 0, 0, 0, 1});
+    study.muscle_groups.posture_q.insert(study.muscle_groups.posture_q.end(), {-0.28, 0.01 * double(l), 0.0});
+  }
   return study;
 }
 

@@ -268,6 +268,33 @@ TEST(StoreRoundTrip, LevelDiagnosticsOfTheWrongLengthAreRefused) {
   EXPECT_EQ(store.level("base").state.status, RowStatus::Pending);
 }
 
+TEST(StoreRoundTrip, MuscleGroupsReadBackInLevelOrderWithTheirPosture) {
+  StudyDefinition study = test::make_study();
+  // Handed over in another level order (as a merge gathers them): stored in the levels' order.
+  MuscleGroupsDefinition given = study.muscle_groups;
+  std::reverse(study.muscle_groups.level_ids.begin(), study.muscle_groups.level_ids.end());
+  std::vector<std::uint8_t>& m = study.muscle_groups.membership;
+  m.assign(m.size(), 0);
+  for (std::size_t l = 0; l < study.levels.size(); ++l) m[l * 6 + (l == study.levels.size() - 1 ? 0 : 2)] = 1;  // base: soleus flexes
+  std::vector<double>& q = study.muscle_groups.posture_q;
+  for (std::size_t l = 0; l < study.levels.size(); ++l) q[l * 3 + 1] = 0.01 * double(study.levels.size() - 1 - l);
+  std::string path = fresh_store("muscle-groups");
+  Store::create(path, study).close();
+  MuscleGroupsDefinition read = Store::open(path, Store::Access::ReadOnly).definition().muscle_groups;
+  EXPECT_EQ(read.group_names, given.group_names);
+  EXPECT_EQ(read.level_ids, given.level_ids);
+  EXPECT_EQ(read.min_moment_arm_m, 1e-3);
+  EXPECT_TRUE(same_bits(read.posture_q, given.posture_q));
+  EXPECT_EQ(read.members(0, 0, study.muscle_names), std::vector<std::string>{"soleus_r"}) << "base, put first";
+  EXPECT_EQ(read.members(1, 0, study.muscle_names), std::vector<std::string>{"vasti_r"});
+}
+
+TEST(StoreRoundTrip, MuscleGroupsOfTheWrongShapeAreInputErrors) {
+  StudyDefinition study = test::make_study();
+  study.muscle_groups.membership.pop_back();
+  EXPECT_THROW(Store::create(fresh_store("muscle-groups-shape"), study), InputError);
+}
+
 TEST(StoreRoundTrip, PendingRowsReadAsTheirFillValues) {
   StudyDefinition study = test::make_study();
   std::string path = fresh_store("pending");

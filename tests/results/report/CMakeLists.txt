@@ -5,7 +5,6 @@ target_link_libraries(ss_report_test_fixture PUBLIC ss_results ss_spec ss_model 
                       PRIVATE fmt::fmt)
 
 ss_add_test(test_results_report_line_plot SOURCES line_plot_test.cpp report_page.cpp LIBS ss_report nlohmann_json::nlohmann_json)
-ss_add_test(test_results_report_muscle_groups SOURCES muscle_groups_test.cpp LIBS ss_report ss_rig)
 ss_add_test(test_results_report_data SOURCES report_data_test.cpp LIBS ss_report_test_fixture)
 ss_add_test(test_results_report_level_diagnostics SOURCES level_diagnostics_test.cpp LIBS ss_report)
 ss_add_test(test_results_report_cli SOURCES report_cli_test.cpp LIBS ss_report_test_fixture)

@@ -171,6 +171,47 @@ TEST(ReportCommand, AMovedModelLeavesTheGroupsOutAndSaysWhy) {
                    "model file not found");
 }
 
+TEST(ReportCommand, TheGroupsOfASweepsStoreComeFromTheStoreNotTheModel) {
+  // A store written by `run` keeps the study's groups (/muscle_groups): the
+  // report shows them with the model file gone, and --model is not needed.
+  std::string folder = temp_dir("report-cli-stored-groups");
+  std::string model = folder + "/gait2354.osim";
+  fs::copy_file(bundled_model(), model);
+  CommandResult run = run_stancesweep("run " + shell_quoted(source_path("examples/quick.toml")) + " -o " + shell_quoted(folder + "/s.h5") +
+                                      " --dry-physics --set " + shell_quoted("model.file=" + model));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  fs::remove(model);
+  ASSERT_EQ(report(folder + "/s.h5", folder + "/r.html").exit_code, 0);
+  json groups = data_of(folder + "/r.html")["muscle_groups"];
+  EXPECT_EQ(groups["source"], "store");
+  EXPECT_EQ(groups["unavailable"], "") << groups;
+  ASSERT_EQ(groups["groups"].size(), 6u) << groups;
+  results::StudyDefinition stored = results::Store::open(folder + "/s.h5", results::Store::Access::ReadOnly).definition();
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(groups["groups"][k]["key"], stored.muscle_groups.group_names[k]);
+    EXPECT_EQ(groups["groups"][k]["muscles"].get<std::vector<std::string>>(), stored.muscle_groups.members(0, k, stored.muscle_names));
+  }
+  CommandResult named = report(folder + "/s.h5", folder + "/named.html", "--model " + shell_quoted(bundled_model()));
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_NE(named.err.find("is not used"), std::string::npos) << named.err;
+  EXPECT_EQ(data_of(folder + "/named.html")["muscle_groups"], groups) << "the store's groups, whatever --model names";
+}
+
+TEST(ReportCommand, AStoreOfAnOlderFormatStillRendersWithGroupsFromTheModel) {
+  // Stores written before /muscle_groups (tests/data): the report poses the model
+  // the store names, or --model, at the specification's initial posture.
+  for (const char* store : {"tests/data/format_v1.h5", "tests/data/format_v2.h5"}) {
+    std::string folder = temp_dir("report-cli-old-groups-" + fs::path(store).stem().string());
+    CommandResult r = report(source_path(store), folder + "/r.html", "--model " + shell_quoted(bundled_model()));
+    ASSERT_EQ(r.exit_code, 0) << store << ": " << r.err;
+    json groups = data_of(folder + "/r.html")["muscle_groups"];
+    EXPECT_EQ(groups["source"], "model") << store;
+    ASSERT_EQ(groups["groups"].size(), 6u) << store << ": " << groups;
+    EXPECT_FALSE(groups["groups"][3]["muscles"].empty()) << store << ": knee extensors";
+    EXPECT_NE(read_text(folder + "/r.html").find("id=\"plot-group-forces\""), std::string::npos) << store;
+  }
+}
+
 TEST(ReportCommand, AnotherModelFileIsUsedWithAWarning) {
   std::string folder = temp_dir("report-cli-other-model");
   write_text(folder + "/edited.osim", read_text(bundled_model()) + "\n<!-- edited -->\n");

@@ -35,3 +35,5 @@ ss_add_test(test_execute_refine_cli SOURCES refine_cli_test.cpp LIBS ss_execute_
 # The stretch reflex on the quick example's Hill muscles (real physics).
 ss_add_test(test_execute_feedback SOURCES feedback_physics_test.cpp
             LIBS ss_study_settings ss_optimize ss_simulate ss_model stancesweep_simbody LABELS concurrency)
+# The muscle groups a store keeps: the real study's at its standing posture, the dry study's at the nominal one.
+ss_add_test(test_execute_muscle_groups SOURCES muscle_groups_store_test.cpp LIBS ss_execute ss_study_settings ss_study ss_rig ss_model)

@@ -205,6 +205,7 @@ class Recorder final : public study::Study {
     return inner_.simulate(config, level, displacement_m, cancel);
   }
   std::size_t variants_compiled() const override { return inner_.variants_compiled(); }
+  study::MuscleGrouping muscle_grouping(const std::string& level_id) const override { return inner_.muscle_grouping(level_id); }
   std::vector<std::string> events() const {
     std::lock_guard lock(mutex_);
     return events_;

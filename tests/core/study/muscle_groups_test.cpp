@@ -1,7 +1,7 @@
 // Flexor and extensor groups from the bundled gait2354 at the stance posture
-// (results/report/muscle_groups.h): the anatomy a reader expects, both legs
+// (core/study/muscle_groups.h): the anatomy a reader expects, both legs
 // alike, and the coordinate sign conventions the rule relies on.
-#include "results/report/muscle_groups.h"
+#include "core/study/muscle_groups.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "core/rig/posture.h"
 #include "tests/support/test_paths.h"
 
-namespace stancesweep::results::report {
+namespace stancesweep::study {
 namespace {
 
 struct Gait2354 {
@@ -115,4 +115,4 @@ TEST(MuscleGroups, AConventionCoordinateTheModelLacksIsBadInput) {
 }
 
 }  // namespace
-}  // namespace stancesweep::results::report
+}  // namespace stancesweep::study
