@@ -63,6 +63,15 @@ TEST(ShardMerge, FourShardsMergeIntoTheOneMachineStore) {
   results::Store merged = results::Store::open(s.dir + "/merged.h5", results::Store::Access::ReadOnly);
   EXPECT_TRUE(merged.health_problems().empty());
   for (const results::TaskRecord& t : merged.tasks()) EXPECT_EQ(t.state.commit_count, 1);
+  // Each shard keeps its own levels' muscle groups; the merge gathers the one-machine store's.
+  results::MuscleGroupsDefinition alone =
+      results::Store::open(s.dir + "/one.h5", results::Store::Access::ReadOnly).definition().muscle_groups;
+  results::MuscleGroupsDefinition gathered = merged.definition().muscle_groups;
+  ASSERT_EQ(alone.level_ids.size(), 3u);
+  EXPECT_EQ(gathered.level_ids, alone.level_ids);
+  EXPECT_EQ(gathered.group_names, alone.group_names);
+  EXPECT_EQ(gathered.membership, alone.membership);
+  EXPECT_EQ(gathered.posture_q, alone.posture_q);  // the nominal posture: no NaN
 }
 
 TEST(ShardMerge, MissingShardIsRefusedUnlessPartialThenResumeFinishes) {

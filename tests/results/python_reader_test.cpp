@@ -88,6 +88,9 @@ TEST(PythonReader, ReadsEveryTableAndATrajectoryWhileAWriterHoldsTheStore) {
   expected["metadata"] = {{"spec_sha256", p.spec_sha256}, {"spec_text", p.spec_text}, {"effective_toml", p.effective_toml},
                           {"overrides", p.overrides},     {"model_sha256", p.model_sha256}, {"tool_version", p.tool_version},
                           {"format_version", layout::kFormatVersion},          {"updated_utc", store.metadata().updated_utc}};
+  const MuscleGroupsDefinition& g = study.muscle_groups;
+  for (std::size_t l = 0; l < g.level_ids.size(); ++l)
+    for (std::size_t k = 0; k < g.group_names.size(); ++k) expected["muscle_groups"][g.level_ids[l]][g.group_names[k]] = g.members(l, k, study.muscle_names);
   expected["foreign_file"] = foreign_hdf5_file(dir);
   expected["format_v1_store"] = test::source_path("tests/data/format_v1.h5");  // opened read-only
   expected["format_v2_store"] = test::source_path("tests/data/format_v2.h5");

@@ -63,6 +63,9 @@ def main(store, expected_file):
         check(False, "a foreign HDF5 file was read as a store")
     except ss.StoreFormatError as e:
         check(want["foreign_file"] in str(e), f"the error names the file: {e}")
+    groups = ss.muscle_groups(store)
+    check(groups == want["muscle_groups"], f"muscle groups: {groups!r} != {want['muscle_groups']!r}")
+    check(ss.muscle_groups(want["format_v2_store"]) is None, "a format-2 store has no stored muscle groups")
     check_formats(store, want["format_v1_store"], want["format_v2_store"])
     print("stancesweep_store: every check passed")
 

@@ -108,6 +108,23 @@ def metadata(path):
         }
 
 
+def muscle_groups(path):
+    """The flexor/extensor groups the study found at each level's posture: a dict
+    level_id -> {group name ("knee_extensors"): [muscle names, model order]}, or None for
+    a store written before stores kept them."""
+    with open_store(path) as f:
+        if "muscle_groups" not in f:
+            return None
+        g = f["muscle_groups"]
+        muscles = np.array([_text(n) for n in f["activations/muscle_names"][()]])
+        names = [_text(n) for n in g["group_names"][()]]
+        membership = g["membership"][()]
+        return {
+            _text(level): {name: list(muscles[membership[row, k] == 1]) for k, name in enumerate(names)}
+            for row, level in enumerate(g["level_id"][()])
+        }
+
+
 def trajectory(path, task_id):
     """One task's trajectory, found by task_id: a dict of numpy arrays with one row per
     sample (time (n,), q and u (n, coordinates), com, com_velocity, contact_force and cop
