@@ -2,7 +2,7 @@
 # stores written through results::Store, the real binary, headless Chromium.
 add_library(ss_report_test_fixture STATIC report_fixture.cpp report_page.cpp)
 target_link_libraries(ss_report_test_fixture PUBLIC ss_results ss_spec ss_model ss_test_support nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt)
+                      PRIVATE ss_study ss_rig fmt::fmt)
 
 ss_add_test(test_results_report_line_plot SOURCES line_plot_test.cpp report_page.cpp LIBS ss_report nlohmann_json::nlohmann_json)
 ss_add_test(test_results_report_data SOURCES report_data_test.cpp LIBS ss_report_test_fixture)

@@ -150,8 +150,10 @@ TEST(ReportCommand, AStoreWithoutTrajectoriesSaysSoWhereTheyWouldBe) {
 }
 
 TEST(ReportCommand, AMovedModelLeavesTheGroupsOutAndSaysWhy) {
+  // A store without stored groups: the report poses the model it names.
   std::string folder = temp_dir("report-cli-moved-model");
   ReportStudyShape shape;
+  shape.store_muscle_groups = false;
   shape.model_file = folder + "/gait2354.osim";
   fs::copy_file(bundled_model(), shape.model_file);
   SyntheticStudy study = write_complete_store(folder, shape);
@@ -215,7 +217,10 @@ TEST(ReportCommand, AStoreOfAnOlderFormatStillRendersWithGroupsFromTheModel) {
 TEST(ReportCommand, AnotherModelFileIsUsedWithAWarning) {
   std::string folder = temp_dir("report-cli-other-model");
   write_text(folder + "/edited.osim", read_text(bundled_model()) + "\n<!-- edited -->\n");
-  CommandResult r = report(complete_store().store_path, folder + "/r.html", "--model " + shell_quoted(folder + "/edited.osim"));
+  ReportStudyShape shape;
+  shape.store_muscle_groups = false;
+  SyntheticStudy study = write_complete_store(folder, shape);
+  CommandResult r = report(study.store_path, folder + "/r.html", "--model " + shell_quoted(folder + "/edited.osim"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json groups = data_of(folder + "/r.html")["muscle_groups"];
   EXPECT_EQ(groups["groups"].size(), 6u);

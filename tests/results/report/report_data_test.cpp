@@ -285,6 +285,10 @@ void expect_group_force_points(const RenderedReport& r) {
   Store store = Store::open(r.study.store_path, Store::Access::ReadOnly);
   const json& groups = r.data["muscle_groups"]["groups"];
   ASSERT_EQ(groups.size(), 6u) << r.data["muscle_groups"].dump();
+  EXPECT_EQ(r.data["muscle_groups"]["source"], "store") << "the report reads the stored groups, not the model";
+  const StudyDefinition stored = store.definition();
+  for (std::size_t k = 0; k < groups.size(); ++k)
+    EXPECT_EQ(groups[k]["muscles"].get<std::vector<std::string>>(), stored.muscle_groups.members(0, k, stored.muscle_names));
   for (const json& g : groups) {
     ASSERT_FALSE(g["muscles"].empty()) << g["key"];
     std::vector<std::size_t> members;

@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "core/model/osim_reader.h"
+#include "core/rig/posture.h"
+#include "core/study/muscle_groups.h"
 #include "runner/plan/plan.h"
 #include "runner/spec/sha256.h"
 #include "runner/spec/spec_reader.h"
@@ -193,6 +195,22 @@ SyntheticStudy make_synthetic_study(const std::string& folder, const ReportStudy
   spec::SweepSpec spec = spec::read_spec_file(spec_file);
   model::Model model = model::read_osim_file(model_file);
   SyntheticStudy s{folder + "/study.h5", definition_of(spec, model, shape.keep_trajectories), {}, {}};
+  if (shape.store_muscle_groups) {
+    // Every level at the nominal posture, as the dry study stores them.
+    std::vector<double> posture = rig::initial_posture(model, spec.model.posture, spec.model.posture_overrides);
+    std::vector<study::MuscleGroup> groups = study::muscle_groups(model, posture);
+    results::MuscleGroupsDefinition& g = s.definition.muscle_groups;
+    for (const study::MuscleGroup& group : groups) g.group_names.push_back(group.key());
+    g.min_moment_arm_m = study::kMinGroupMomentArm_m;
+    for (const results::LevelDefinition& l : s.definition.levels) {
+      g.level_ids.push_back(l.level_id);
+      for (const study::MuscleGroup& group : groups)
+        for (const std::string& muscle : s.definition.muscle_names)
+          g.membership.push_back(std::find(group.muscles.begin(), group.muscles.end(), muscle) != group.muscles.end() ? 1 : 0);
+      // The posture is stored per coordinate of the definition (this one names none).
+      if (s.definition.coordinate_names.size() == posture.size()) g.posture_q.insert(g.posture_q.end(), posture.begin(), posture.end());
+    }
+  }
   for (const results::LevelDefinition& l : s.definition.levels) s.levels.push_back(level_result(l, model));
   for (const results::TaskDefinition& t : s.definition.tasks) s.tasks.push_back(task_result(s.definition, t));
   return s;

@@ -24,6 +24,9 @@ struct ReportStudyShape {
   std::string displacements = "{start = -0.3, stop = 0.3, step = 0.05}";      // a TOML axis
   bool keep_trajectories = true;
   std::string model_file;  // empty: the bundled models/gait2354.osim
+  // The store keeps the muscle groups (core's rule at the nominal posture), as
+  // `run` writes them; false: a store of before, whose report poses the model.
+  bool store_muscle_groups = true;
 };
 
 struct SyntheticStudy {
