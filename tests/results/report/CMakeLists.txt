@@ -15,3 +15,4 @@ ss_add_test(test_results_report_browser SOURCES report_browser_test.cpp headless
 ss_add_test(test_results_report_size SOURCES report_size_test.cpp LIBS ss_report_test_fixture)
 ss_add_test(test_results_report_axes SOURCES report_axes_test.cpp LIBS ss_report_test_fixture ss_report)
 ss_add_test(test_results_report_muscle_pairs SOURCES muscle_pairs_test.cpp LIBS ss_report)
+ss_add_test(test_results_report_stored_groups SOURCES stored_groups_test.cpp LIBS ss_report)
