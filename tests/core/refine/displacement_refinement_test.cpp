@@ -34,14 +34,15 @@ struct Refined {
   std::size_t added = 0;
 };
 
-// Rounds of next_displacements until it proposes nothing, as a sweep runs them.
-Refined refine_from(const std::vector<double>& displacements, const Tolerances& t) {
+// Rounds of next_displacements until it proposes nothing, as a sweep runs them, on the profile
+// `law` (the dry physics' closed form unless given).
+Refined refine_from(const std::vector<double>& displacements, const Tolerances& t, Sample (*law)(double) = sample_at) {
   Refined r;
   std::vector<double> tried = displacements;
-  for (double d : displacements) r.samples.push_back(sample_at(d));
+  for (double d : displacements) r.samples.push_back(law(d));
   for (std::vector<double> next; !(next = next_displacements(r.samples, tried, t)).empty(); ++r.rounds) {
     for (double d : next) {
-      r.samples.push_back(sample_at(d));
+      r.samples.push_back(law(d));
       tried.push_back(d);
     }
     r.added += next.size();
@@ -138,17 +139,9 @@ Sample escape_law(double d) {
 
 TEST(Refinement, AnEscapeLawStandingMarginAndAContinuousFallAreBracketedInFewSimulations) {
   Tolerances t{1e-3, 1.0};  // margins alone
-  std::vector<double> tried = grid(-0.5, 0.5, 0.05);
-  std::vector<Sample> samples;
-  for (double d : tried) samples.push_back(escape_law(d));
-  std::size_t added = 0;
-  for (std::vector<double> next; !(next = next_displacements(samples, tried, t)).empty();)
-    for (double d : next) {
-      samples.push_back(escape_law(d));
-      tried.push_back(d);
-      ASSERT_LT(++added, 100u) << "a runaway";
-    }
-  Assessment a = assess(samples);
+  Refined r = refine_from(grid(-0.5, 0.5, 0.05), t, escape_law);
+  std::size_t added = r.added;
+  Assessment a = assess(r.samples);
   const double standing_m = 0.0025 * std::exp(-(kEnd_s - 1.278) / 0.26);  // where T = t_end, neglecting the linear term (< 1e-6 m)
   for (const DirectionMargins* m : {&a.forward, &a.backward}) {
     EXPECT_LE(m->standing.width_m(), t.margin_m);
@@ -169,17 +162,9 @@ TEST(Refinement, AnEscapeLawStandingMarginAndAContinuousFallAreBracketedInFewSim
 // 1e-8 m) with few simulations.
 TEST(Refinement, AnEscapeLawOverallStabilityConvergesInFewSimulations) {
   Tolerances t;  // 1 mm margins, 1e-4 m overall stability
-  std::vector<double> tried = grid(-0.5, 0.5, 0.05);
-  std::vector<Sample> samples;
-  for (double d : tried) samples.push_back(escape_law(d));
-  std::size_t added = 0;
-  for (std::vector<double> next; !(next = next_displacements(samples, tried, t)).empty();)
-    for (double d : next) {
-      samples.push_back(escape_law(d));
-      tried.push_back(d);
-      ASSERT_LT(++added, 400u) << "a runaway";
-    }
-  Assessment a = assess(samples);
+  Refined r = refine_from(grid(-0.5, 0.5, 0.05), t, escape_law);
+  std::size_t added = r.added;
+  Assessment a = assess(r.samples);
   EXPECT_TRUE(converged(a, t));
   constexpr int kCells = 2'000'000;
   double exact = 0.0;
