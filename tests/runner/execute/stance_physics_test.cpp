@@ -261,9 +261,11 @@ TEST(StancePhysics, AnInfeasibleTargetSolvedToTheNearestValueIsOk) {
 // forces (method.md 5: the same activation set and the same forces).
 void expect_level_forces_at_start(const StancePhysics& p, const LevelOutcome& level, const char* label) {
   const double tolerance_N = 1e-6;  // fibre equilibrium to 1e-9 N; forces up to ~2 kN
-  std::vector<double> q_of[2];
+  std::vector<std::vector<double>> q_of;
   int k = 0;
   for (spec::MuscleModel mm : spec::kMuscleModels) {
+    if (!p.stance_model(mm)) continue;  // not in the plan
+    q_of.emplace_back();
     const simulate::StanceModel& m = *p.stance_model(mm);
     const SimTK::State s = p.initial_state(mm, level.activations, 0.2);
     double largest = 0.0;
@@ -279,7 +281,8 @@ void expect_level_forces_at_start(const StancePhysics& p, const LevelOutcome& le
     std::cout << label << " " << spec::to_string(mm) << ": largest start force minus level force " << largest << " N\n";
     ++k;
   }
-  EXPECT_TRUE(same_bits(q_of[0], q_of[1]));
+  ASSERT_GE(q_of.size(), 2u);
+  for (std::size_t i = 1; i < q_of.size(); ++i) EXPECT_TRUE(same_bits(q_of[0], q_of[i]));
   EXPECT_TRUE(same_bits(q_of[0], p.posture_q()));
 }
 
@@ -290,7 +293,7 @@ TEST(StancePhysics, HillAndSrsStartWithTheLevelsForcesInTheSamePosture) {
 }
 
 TEST(StancePhysics, WithARigidTendonSrsStartsWithTheRigidHillForces) {
-  Study rigid = make_setup({"muscles.tendon=rigid"});
+  Study rigid = make_setup({"muscles.tendon=rigid", "muscles.models=[\"hill\", \"srs\", \"hill-srs\"]"});
   const LevelOutcome base = rigid.physics->optimise(*plan::find_level(rigid.plan, "base"));
   ASSERT_TRUE(base.ok) << base.status << ": " << base.error;
   expect_level_forces_at_start(*rigid.physics, base, "rigid tendon");
