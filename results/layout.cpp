@@ -54,7 +54,7 @@ void add_metric_columns(std::vector<ColumnSpec>& columns, std::span<const metric
 
 constexpr std::string_view kConfigIdText = "the configuration: muscle model, level and each swept key's -NAME=VALUE (docs/specification.md, Axes)";
 constexpr std::string_view kLevelIdText = "the co-activation level (a row of levels)";
-constexpr std::string_view kModelText = "muscle model: hill or srs";
+constexpr std::string_view kModelText = "muscle model: hill, srs or hill-srs (docs/muscle-models.md)";
 constexpr std::string_view kJointText =
     "the joint whose flexion stiffness the level targets, e.g. knee; several joined by +, e.g. knee+lumbar; empty for the base level";
 constexpr std::string_view kTargetText =

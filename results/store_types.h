@@ -29,7 +29,7 @@ struct LevelDefinition {
 
 struct ConfigDefinition {
   std::string config_id;     // "srs-k150"
-  std::string muscle_model;  // "hill" or "srs"
+  std::string muscle_model;  // "hill", "srs" or "hill-srs" (core/study/muscle_models.h)
   std::string level_id;      // one of the levels
   // The configuration's value of each StudyDefinition::swept_keys entry, same
   // order, as the specification spells it ("1e7", "rigid"); empty without axes.

@@ -34,6 +34,7 @@ std::string shade(double hue_deg, double darkness) {
 double muscle_model_hue(const std::string& muscle_model) {
   if (muscle_model == "hill") return 212.0;
   if (muscle_model == "srs") return 14.0;
+  if (muscle_model == "hill-srs") return 280.0;
   return 135.0;
 }
 

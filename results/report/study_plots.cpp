@@ -20,6 +20,7 @@ constexpr const char* kTargetAxis = "target knee stiffness (Nm/rad)";
 std::string muscle_model_name(const std::string& muscle_model) {
   if (muscle_model == "hill") return "Hill-type muscles (hill)";
   if (muscle_model == "srs") return "short-range-stiffness springs (srs)";
+  if (muscle_model == "hill-srs") return "Hill-type muscles with short-range stiffness (hill-srs)";
   return muscle_model;
 }
 
@@ -120,6 +121,7 @@ std::vector<std::size_t> muscle_indices(const StudyView& study, const std::vecto
 std::string muscle_model_label(const std::string& muscle_model) {
   if (muscle_model == "hill") return "Hill-type (hill)";
   if (muscle_model == "srs") return "SRS springs (srs)";
+  if (muscle_model == "hill-srs") return "Hill + SRS (hill-srs)";
   return muscle_model;
 }
 
