@@ -300,10 +300,12 @@ std::vector<Annotation> annotations(bool keep_trajectories, const simulate::Traj
   for (const LevelDiagnosticMatrix& m : level_diagnostic_matrices()) a.push_back({diag + "/" + std::string(m.name), m.unit, m.description});
   if (!keep_trajectories) return a;
   const std::string traj = kTrajectoriesGroup;
-  a.push_back({traj, "", "one slab per task (same rows as tasks), NaN beyond each task's sample_count"});
+  a.push_back({traj, "", "every task's samples in one table, one row per sample: a task's rows are sample_offset to "
+                         "sample_offset + sample_count - 1 (in commit order; rows no task names are unused)"});
   a.push_back({traj + "/" + kCoordinateNames, "", "the model's coordinates: the columns of q and u"});
   if (trajectories.muscle_forces) a.push_back({traj + "/" + kMuscleNames, "", "the columns of muscle_force"});
-  a.push_back({traj + "/" + kSampleCount, "", "samples in use for each task"});
+  a.push_back({traj + "/" + kSampleCount, "", "number of samples of each task (same rows as tasks); 0 while pending"});
+  a.push_back({traj + "/" + kSampleOffset, "", "row of each task's first sample in the sample datasets (same rows as tasks; 0-based)"});
   a.push_back({traj + "/" + kBosVertices, "", "vertices of the BOS polygon in use at each sample"});
   for (const TrajectoryField& f : trajectory_fields(trajectories)) a.push_back({traj + "/" + std::string(f.name), f.unit, f.description});
   return a;

@@ -25,9 +25,11 @@ inline constexpr const char* kFormatVersionAttribute = "format_version";
 // opt_status; a format-1 store reads as described at kTargetStiffnessV1 and
 // at ColumnSpec::optional. Format 3: every dataset chunked with a Fletcher32
 // checksum, trajectories compressed (shuffle + deflate), the study's texts
-// one-element datasets (scalars before). Readers tell the layouts apart by
-// each dataset's shape and storage, not by the number.
-inline constexpr long long kFormatVersion = 3;
+// one-element datasets (scalars before). Format 4: trajectories as one table
+// of samples (no padding), each task's rows found by sample_offset and
+// sample_count (before: one slot of max_samples per task). Readers tell the
+// layouts apart by each dataset's shape and storage, not by the number.
+inline constexpr long long kFormatVersion = 4;
 inline constexpr long long kOldestFormatVersion = 1;
 inline constexpr const char* kToolVersionAttribute = "tool_version";
 inline constexpr const char* kCreatedAttribute = "created_utc";
@@ -147,12 +149,24 @@ struct LevelDiagnosticMatrix {
 };
 std::span<const LevelDiagnosticMatrix> level_diagnostic_matrices();
 
-// /trajectories: one slab per task (same order as /tasks), NaN beyond each
-// task's sample_count.
+// /trajectories: per task (same order as /tasks) sample_count and
+// sample_offset; the samples of every task in one table (time, q, ... one row
+// per sample), task after task in commit order: a task's samples are rows
+// [sample_offset, sample_offset + sample_count). Each commit appends whole
+// chunks (its last one filled up with NaN), so no chunk holding committed
+// samples is ever written again. Stores of format 3 and before hold one slot
+// per task instead: tasks x max_samples x ..., NaN beyond sample_count, and no
+// sample_offset (StoreContents::trajectory_slots).
 inline constexpr const char* kTrajectoriesGroup = "trajectories";
 inline constexpr const char* kCoordinateNames = "coordinate_names";
 inline constexpr const char* kSampleCount = "sample_count";
+inline constexpr const char* kSampleOffset = "sample_offset";
 inline constexpr const char* kBosVertices = "bos_vertices";
+// int attribute of the group: the longest trajectory the study allows (the
+// slots' length before format 4, where it is read from the shapes).
+inline constexpr const char* kMaxSamplesAttribute = "max_samples";
+// Rows per chunk of the samples table: whole chunks are appended per commit.
+inline constexpr std::size_t kSampleChunkRows = 256;
 
 struct TrajectoryField {
   std::string_view name;

@@ -98,16 +98,16 @@ std::vector<std::size_t> configs_of(const StoreContents& c, const std::vector<st
   return {configs.begin(), configs.end()};
 }
 
-void write_task_payload(StoreFile& file, const StoreContents& c, const std::vector<Staged>& staged, std::span<const TaskResult> batch) {
-  if (!c.keep_trajectories) return;
-  Table samples(layout::kTrajectoriesGroup);
-  auto& counts = std::get<std::vector<std::int64_t>>(samples.add_column(layout::kSampleCount, ColumnKind::Int64, staged.size()).values);
-  for (std::size_t i = 0; i < staged.size(); ++i) {
-    const simulate::Trajectory& t = batch[staged[i].index].trajectory;
-    write_trajectory(file, c, staged[i].row, t);
-    counts[i] = static_cast<std::int64_t>(t.samples);
-  }
-  file.write_rows(layout::kTrajectoriesGroup, rows_of(staged), samples);
+void write_task_payload(StoreFile& file, StoreContents& c, const std::vector<Staged>& staged, std::span<const TaskResult> batch) {
+  std::vector<const simulate::Trajectory*> trajectories;
+  for (const Staged& s : staged) trajectories.push_back(&batch[s.index].trajectory);
+  write_trajectories(file, c, rows_of(staged), trajectories);
+}
+
+std::uint64_t batch_samples(std::span<const TaskResult> batch) {
+  std::uint64_t samples = 0;
+  for (const TaskResult& r : batch) samples += r.trajectory.samples;
+  return samples;
 }
 
 // A task's per-coordinate values: one per coordinate, or none (NaN). A store
@@ -187,7 +187,7 @@ void Store::commit_tasks(std::span<const TaskResult> batch) {
   layout::fit_strings(layout::tasks(), results);
   std::vector<std::size_t> rows = rows_of(staged);
   with_store_errors(path(), [&] {
-    impl.file.reserve(trajectory_reserve_bytes(c, staged.size()));
+    impl.file.reserve(trajectory_reserve_bytes(c, staged.size(), batch_samples(batch)));
     impl.commit_in_progress = true;
     set_summary_changing(impl.file, c);
     commit_rows(impl.file, c, layout::tasks(), c.tasks, rows, results, ok, [&] {

@@ -232,6 +232,7 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
     c.level_diagnostics.emplace_back(study.levels.size() * c.diagnostic_columns(m), kNotANumber);
   c.keep_trajectories = study.keep_trajectories;
   if (c.keep_trajectories) c.trajectory_layout = study.trajectory_layout;
+  c.next_sample_row = 0;
   return c;
 }
 

@@ -3,6 +3,7 @@
 // typed rows map onto table columns. Internal to results/.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -40,6 +41,12 @@ struct StoreContents {
   // study/summary as stored (layout::kSummary); empty in stores written before it.
   std::vector<std::int64_t> summary;
   simulate::TrajectoryLayout trajectory_layout;
+  // How the trajectories are held: one slot of max_samples per task (format 3
+  // and before), or one table of samples with per-task offsets (layout.h).
+  bool trajectory_slots = false;
+  // The samples table's next free row, a chunk boundary past every committed
+  // task's samples; unknown (read on the first commit) until then.
+  std::optional<std::uint64_t> next_sample_row;
 
   std::unordered_map<std::int64_t, std::size_t> task_rows;
   std::unordered_map<std::string, std::size_t> level_rows, config_rows;

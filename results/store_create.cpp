@@ -162,35 +162,24 @@ void write_level_diagnostics(StoreFile& file, const StoreContents& c) {
     h5::create_dataset(group.get(), std::string(m.name), H5T_IEEE_F64LE, {c.levels.rows(), c.diagnostic_columns(m)}, &nan);
 }
 
+// Per task its sample_count and sample_offset; the samples table starts with
+// no rows, and each commit appends whole compressed chunks to it (layout.h).
 void write_trajectory_structure(StoreFile& file, const StoreContents& c) {
   h5::Handle group = h5::create_group(file.root(), layout::kTrajectoriesGroup);
   const simulate::TrajectoryLayout& t = c.trajectory_layout;
   std::size_t tasks = c.tasks.rows();
+  h5::write_int_attribute(group.get(), layout::kMaxSamplesAttribute, t.max_samples);
   create_name_list(group.get(), layout::kCoordinateNames, t.coordinate_names);
   if (t.muscle_forces) create_name_list(group.get(), layout::kMuscleNames, t.muscle_names);
-  std::int64_t no_samples = 0;
+  std::int64_t none = 0;
   std::int32_t no_vertices = 0;
-  h5::create_dataset(group.get(), layout::kSampleCount, H5T_STD_I64LE, {tasks}, &no_samples);
-  // One compressed chunk per task: the padding beyond a task's samples is a
-  // run of identical fill bytes, which shuffle + deflate reduce to almost nothing.
-  constexpr auto compressed = h5::Storage::Compressed;
-  h5::create_dataset(group.get(), layout::kBosVertices, H5T_STD_I32LE, trajectory_shape(tasks, t.max_samples, {}), &no_vertices,
-                     compressed);
+  h5::create_dataset(group.get(), layout::kSampleCount, H5T_STD_I64LE, {tasks}, &none);
+  h5::create_dataset(group.get(), layout::kSampleOffset, H5T_STD_I64LE, {tasks}, &none);
+  h5::create_row_table(group.get(), layout::kBosVertices, H5T_STD_I32LE, {}, layout::kSampleChunkRows, &no_vertices);
   double nan = kNotANumber;
   for (const layout::TrajectoryField& f : layout::trajectory_fields(t))
-    h5::create_dataset(group.get(), std::string(f.name), H5T_IEEE_F64LE, trajectory_shape(tasks, t.max_samples, f.per_sample), &nan,
-                       compressed);
-}
-
-std::uint64_t trajectory_bytes(const StoreContents& c) {
-  if (!c.keep_trajectories) return 0;
-  std::uint64_t per_sample_values = 1;  // bos_vertices (int32, counted as 8 for margin)
-  for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout)) {
-    std::uint64_t values = 1;
-    for (std::size_t d : f.per_sample) values *= d;
-    per_sample_values += values;
-  }
-  return 8 * per_sample_values * static_cast<std::uint64_t>(c.trajectory_layout.max_samples) * c.tasks.rows();
+    h5::create_row_table(group.get(), std::string(f.name), H5T_IEEE_F64LE, h5::Dims(f.per_sample.begin(), f.per_sample.end()),
+                         layout::kSampleChunkRows, &nan);
 }
 
 // Units and a description on every group and dataset, so the file explains itself (h5dump -A, h5py .attrs, MATLAB h5readatt).
@@ -220,7 +209,7 @@ std::uint64_t estimated_file_bytes(const StoreContents& c) {
   bytes += c.swept_keys.size() * c.configs.rows() * layout::kSweptValueBytes;
   bytes += 2 * 8 * c.activations.size() + 2 * 8 * c.excursions.size();
   for (const std::vector<double>& m : c.level_diagnostics) bytes += 8 * m.size();
-  return bytes + trajectory_bytes(c);
+  return bytes;  // the samples table starts empty; each commit reserves room for what it appends
 }
 
 void write_structure(StoreFile& file, const StoreContents& c, const std::string& created_utc, const CreationProgress& progress) {

@@ -1,4 +1,5 @@
 // Extending a study: rebuild next to the store, carry committed rows over, rename.
+#include <algorithm>
 #include <bit>
 
 #include "results/store_impl.h"
@@ -106,19 +107,35 @@ void write_carried_results(StoreFile& file, const StoreContents& c) {
                       c.level_diagnostics[k].data());
 }
 
-void carry_trajectories(StoreFile& from_file, const StoreContents& from, StoreFile& to_file, const StoreContents& to,
-                        const std::vector<RowPair>& pairs) {
+// In the extended study's row order, a block of tasks at a time (memory stays
+// bounded); the new file holds them as a samples table whatever the old one did.
+void carry_trajectories(StoreFile& from_file, const StoreContents& from, StoreFile& to_file, StoreContents& to,
+                        std::vector<RowPair> pairs) {
   if (!to.keep_trajectories || pairs.empty()) return;
-  Table samples(layout::kTrajectoriesGroup);
-  auto& counts = std::get<std::vector<std::int64_t>>(samples.add_column(layout::kSampleCount, ColumnKind::Int64, pairs.size()).values);
-  std::vector<std::size_t> rows;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    simulate::Trajectory t = read_trajectory(from_file, from, pairs[i].before);
-    write_trajectory(to_file, to, pairs[i].after, t);
-    counts[i] = static_cast<std::int64_t>(t.samples);
-    rows.push_back(pairs[i].after);
+  std::sort(pairs.begin(), pairs.end(), [](const RowPair& a, const RowPair& b) { return a.after < b.after; });
+  constexpr std::size_t kBlockTasks = 1024;
+  for (std::size_t first = 0; first < pairs.size(); first += kBlockTasks) {
+    const std::size_t count = std::min(kBlockTasks, pairs.size() - first);
+    std::vector<simulate::Trajectory> read;
+    std::vector<const simulate::Trajectory*> trajectories;
+    std::vector<std::size_t> rows;
+    for (std::size_t i = first; i < first + count; ++i) {
+      read.push_back(read_trajectory(from_file, from, pairs[i].before));
+      rows.push_back(pairs[i].after);
+    }
+    for (const simulate::Trajectory& t : read) trajectories.push_back(&t);
+    write_trajectories(to_file, to, rows, trajectories);
   }
-  to_file.write_rows(layout::kTrajectoriesGroup, rows, samples);
+}
+
+// Samples the carried tasks hold, for the free-space check.
+std::uint64_t carried_samples(StoreFile& file, const StoreContents& c, const std::vector<RowPair>& pairs) {
+  if (!c.keep_trajectories || pairs.empty()) return 0;
+  std::vector<std::int64_t> counts(c.tasks.rows());
+  h5::read_whole(file.dataset(fmt::format("{}/{}", layout::kTrajectoriesGroup, layout::kSampleCount)), H5T_NATIVE_INT64, counts.data());
+  std::uint64_t samples = 0;
+  for (const RowPair& p : pairs) samples += static_cast<std::uint64_t>(std::max<std::int64_t>(counts[p.before], 0));
+  return samples;
 }
 
 }  // namespace
@@ -149,7 +166,8 @@ Store Store::extend(const std::string& path, const StudyDefinition& extended) {
       carry_matrix(before.excursion_times, after.excursion_times, after.coordinate_names.size(), tasks);
     }
     refresh_overall(after, all_rows(after.configs.rows()));
-    WriteLock lock = build_beside(path, Replace::Yes, estimated_file_bytes(after), [&](StoreFile& file) {
+    const std::uint64_t needed = estimated_file_bytes(after) + trajectory_reserve_bytes(after, tasks.size(), carried_samples(old_file, before, tasks));
+    WriteLock lock = build_beside(path, Replace::Yes, needed, [&](StoreFile& file) {
       write_structure(file, after, before.metadata.created_utc);
       write_carried_results(file, after);
       carry_trajectories(old_file, before, file, after, tasks);

@@ -50,14 +50,19 @@ void set_summary_current(StoreFile& file, StoreContents& contents);
 // One row of a levels x muscles matrix (activation, tendon_force).
 void write_matrix_row(StoreFile& file, const std::string& dataset, std::size_t row, const std::vector<double>& values);
 
-// tasks x max_samples x per_sample...
+// tasks x max_samples x per_sample... (the slots of format 3 and before)
 h5::Dims trajectory_shape(std::size_t tasks, int max_samples, const std::vector<std::size_t>& per_sample);
-// One task's slab of every trajectory dataset (padded with NaN).
-void write_trajectory(StoreFile& file, const StoreContents& contents, std::size_t task_row, const simulate::Trajectory& t);
+// A batch's trajectories (task_rows[i] holds trajectories[i]) and their
+// sample_count: into their slots in a store of format 3 or before, else
+// appended to the samples table with their sample_offset (layout.h).
+void write_trajectories(StoreFile& file, StoreContents& contents, std::span<const std::size_t> task_rows,
+                        std::span<const simulate::Trajectory* const> trajectories);
+// A pending task's is empty in a samples table (format 4).
 simulate::Trajectory read_trajectory(StoreFile& file, const StoreContents& contents, std::size_t task_row);
-// The most file space `tasks` trajectories can take when their compressed
-// chunks are written anew (incompressible data grows slightly under deflate).
-std::uint64_t trajectory_reserve_bytes(const StoreContents& contents, std::size_t tasks);
+// The most file space a batch of `tasks` trajectories holding `samples`
+// samples in all can take when written (incompressible data grows slightly
+// under deflate).
+std::uint64_t trajectory_reserve_bytes(const StoreContents& contents, std::size_t tasks, std::uint64_t samples);
 // std::invalid_argument unless `t` fits the store's trajectory layout.
 void require_fitting_trajectory(const StoreContents& contents, std::int64_t task_id, const simulate::Trajectory& t);
 

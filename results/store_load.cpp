@@ -243,7 +243,9 @@ void read_level_diagnostics(StoreFile& file, StoreContents& c) {
     read_matrix(file, group + "/" + std::string(m.name), c.levels.rows(), c.diagnostic_columns(m), c.level_diagnostics.emplace_back());
 }
 
-// The layout is read from the datasets' shapes, then every dataset is checked against it.
+// The layout is read from the datasets' shapes (and, for the samples table, the
+// group's max_samples), then every dataset is checked against it. A 2-D time
+// (tasks x samples) is the slots of format 3 and before; a 1-D one the samples table.
 void read_trajectory_layout(StoreFile& file, StoreContents& c) {
   std::string group = layout::kTrajectoriesGroup;
   c.keep_trajectories = h5::has_object(file.root(), group);
@@ -254,15 +256,38 @@ void read_trajectory_layout(StoreFile& file, StoreContents& c) {
   if (t.muscle_forces) t.muscle_names = read_name_list(file, group + "/" + layout::kMuscleNames);
   h5::Dims time_dims = existing_dims(file, group + "/time");
   h5::Dims bos_dims = existing_dims(file, group + "/bos");
-  if (time_dims.size() != 2 || bos_dims.size() != 4)
-    reject(file.path(), "/" + group, "time must be tasks x samples and bos tasks x samples x vertices x 2");
-  t.max_samples = static_cast<int>(time_dims[1]);
-  t.max_bos_vertices = static_cast<int>(bos_dims[2]);
   std::size_t tasks = c.tasks.rows();
+  c.trajectory_slots = time_dims.size() == 2;
+  if (c.trajectory_slots) {
+    if (bos_dims.size() != 4) reject(file.path(), "/" + group, "time must be tasks x samples and bos tasks x samples x vertices x 2");
+    t.max_samples = static_cast<int>(time_dims[1]);
+    t.max_bos_vertices = static_cast<int>(bos_dims[2]);
+    checked_dataset(file, group + "/" + layout::kSampleCount, {tasks}, H5T_INTEGER);
+    checked_dataset(file, group + "/" + layout::kBosVertices, trajectory_shape(tasks, t.max_samples, {}), H5T_INTEGER);
+    for (const layout::TrajectoryField& f : layout::trajectory_fields(t))
+      checked_dataset(file, group + "/" + std::string(f.name), trajectory_shape(tasks, t.max_samples, f.per_sample), H5T_FLOAT);
+    return;
+  }
+  if (time_dims.size() != 1 || bos_dims.size() != 3)
+    reject(file.path(), "/" + group, "time must be samples, or tasks x samples; bos samples x vertices x 2, or tasks x samples x vertices x 2");
+  h5::Handle trajectories = h5::open_group(file.root(), group);
+  std::optional<long long> max_samples = h5::read_int_attribute(trajectories.get(), layout::kMaxSamplesAttribute);
+  if (!max_samples || *max_samples < 1 || *max_samples > (1LL << 30))
+    reject(file.path(), fmt::format("/{}@{}", group, layout::kMaxSamplesAttribute), "missing, or not a positive number of samples");
+  t.max_samples = static_cast<int>(*max_samples);
+  t.max_bos_vertices = static_cast<int>(bos_dims[1]);
   checked_dataset(file, group + "/" + layout::kSampleCount, {tasks}, H5T_INTEGER);
-  checked_dataset(file, group + "/" + layout::kBosVertices, trajectory_shape(tasks, t.max_samples, {}), H5T_INTEGER);
-  for (const layout::TrajectoryField& f : layout::trajectory_fields(t))
-    checked_dataset(file, group + "/" + std::string(f.name), trajectory_shape(tasks, t.max_samples, f.per_sample), H5T_FLOAT);
+  checked_dataset(file, group + "/" + layout::kSampleOffset, {tasks}, H5T_INTEGER);
+  // The sample datasets' lengths may differ: a writer killed while appending
+  // leaves some longer than others, beyond every committed task's samples.
+  auto check_samples = [&](const std::string& name, const std::vector<std::size_t>& per_sample, H5T_class_t type_class) {
+    h5::Dims shape = existing_dims(file, group + "/" + name);
+    h5::Dims expected{shape.empty() ? 0 : shape[0]};
+    expected.insert(expected.end(), per_sample.begin(), per_sample.end());
+    checked_dataset(file, group + "/" + name, expected, type_class);
+  };
+  check_samples(layout::kBosVertices, {}, H5T_INTEGER);
+  for (const layout::TrajectoryField& f : layout::trajectory_fields(t)) check_samples(std::string(f.name), f.per_sample, H5T_FLOAT);
 }
 
 }  // namespace

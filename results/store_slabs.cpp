@@ -43,18 +43,21 @@ void require_fitting_trajectory(const StoreContents& c, std::int64_t task_id, co
     if (v < 0 || v > layout.max_bos_vertices) refuse(fmt::format("uses {} BOS vertices, at most {} fit", v, layout.max_bos_vertices));
 }
 
-std::uint64_t trajectory_reserve_bytes(const StoreContents& c, std::size_t tasks) {
-  if (!c.keep_trajectories || tasks == 0) return 0;
-  constexpr std::uint64_t kChunkOverhead = 64;        // deflate's worst-case growth is far below this per chunk
-  constexpr std::uint64_t kAllocatorSlack = 1 << 20;  // HDF5 allocates raw data in blocks
-  const auto samples = static_cast<std::uint64_t>(c.trajectory_layout.max_samples);
-  std::uint64_t per_task = samples * 4 + kChunkOverhead;  // bos_vertices
-  for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout))
-    per_task += samples * values_per_sample(f) * 8 * 1001 / 1000 + kChunkOverhead;
-  return per_task * tasks + kAllocatorSlack;
+namespace {
+
+std::uint64_t chunk_aligned(std::uint64_t rows) {
+  constexpr std::uint64_t k = layout::kSampleChunkRows;
+  return (rows + k - 1) / k * k;
 }
 
-void write_trajectory(StoreFile& file, const StoreContents& c, std::size_t task_row, const simulate::Trajectory& t) {
+std::uint64_t values_per_row(const StoreContents& c) {
+  std::uint64_t n = 0;
+  for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout)) n += values_per_sample(f);
+  return n;
+}
+
+// Format 3 and before: a task's slot of every trajectory dataset, padded with NaN.
+void write_slot(StoreFile& file, const StoreContents& c, std::size_t task_row, const simulate::Trajectory& t) {
   const auto max_samples = static_cast<std::size_t>(c.trajectory_layout.max_samples);
   std::vector<double> padded;
   for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout)) {
@@ -68,24 +71,135 @@ void write_trajectory(StoreFile& file, const StoreContents& c, std::size_t task_
   h5::write_slab(file.dataset(dataset_of(layout::kBosVertices)), H5T_NATIVE_INT, task_row, vertices.data());
 }
 
+// The samples table's first free row: a chunk boundary past the samples of
+// every committed task. Rows beyond it may hold what a writer killed in
+// phase 1 left (only pending tasks point there); the next append overwrites
+// their chunks whole and cuts the table to its own end.
+std::uint64_t next_free_row(StoreFile& file, StoreContents& c) {
+  if (c.next_sample_row) return *c.next_sample_row;
+  const std::size_t tasks = c.tasks.rows();
+  std::vector<std::int64_t> offsets(tasks), counts(tasks);
+  h5::read_whole(file.dataset(dataset_of(layout::kSampleOffset)), H5T_NATIVE_INT64, offsets.data());
+  h5::read_whole(file.dataset(dataset_of(layout::kSampleCount)), H5T_NATIVE_INT64, counts.data());
+  std::uint64_t end = 0;
+  for (std::size_t row = 0; row < tasks; ++row) {
+    if (c.task_status(row) == RowStatus::Pending) continue;
+    if (offsets[row] < 0 || counts[row] < 0)
+      throw InputError({file.path(), 0, "/" + dataset_of(layout::kSampleOffset)},
+                       fmt::format("row {} says samples from {}, {} of them: not a place in the samples table", row, offsets[row], counts[row]));
+    end = std::max(end, static_cast<std::uint64_t>(offsets[row]) + static_cast<std::uint64_t>(counts[row]));
+  }
+  c.next_sample_row = chunk_aligned(end);
+  return *c.next_sample_row;
+}
+
+// Format 4: the batch's samples appended task after task from the first free
+// row, as whole chunks (the last one's rest NaN, 0 vertices), so no chunk
+// holding another commit's samples is written and HDF5 never reads a chunk to
+// merge a write into it.
+void append_samples(StoreFile& file, StoreContents& c, std::span<const simulate::Trajectory* const> trajectories,
+                    std::vector<std::int64_t>& offsets) {
+  std::uint64_t first = next_free_row(file, c), rows = 0;
+  for (const simulate::Trajectory* t : trajectories) {
+    offsets.push_back(static_cast<std::int64_t>(first + rows));
+    rows += t->samples;
+  }
+  if (rows == 0) return;
+  const std::uint64_t written = chunk_aligned(rows);
+  auto resize = [&](const std::string& name) {
+    hid_t dataset = file.dataset(dataset_of(name));
+    h5::set_row_count(dataset, first + written);
+    return dataset;
+  };
+  std::vector<double> block;
+  for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout)) {
+    const std::size_t width = values_per_sample(f);
+    block.assign(written * width, kNotANumber);
+    auto at = block.begin();
+    for (const simulate::Trajectory* t : trajectories) at = std::copy((t->*f.values).begin(), (t->*f.values).end(), at);
+    h5::write_row_block(resize(std::string(f.name)), H5T_NATIVE_DOUBLE, first, written, block.data());
+  }
+  std::vector<int> vertices(written, 0);
+  auto at = vertices.begin();
+  for (const simulate::Trajectory* t : trajectories) at = std::copy(t->bos_vertices.begin(), t->bos_vertices.end(), at);
+  h5::write_row_block(resize(layout::kBosVertices), H5T_NATIVE_INT, first, written, vertices.data());
+  c.next_sample_row = first + written;
+}
+
+}  // namespace
+
+std::uint64_t trajectory_reserve_bytes(const StoreContents& c, std::size_t tasks, std::uint64_t samples) {
+  if (!c.keep_trajectories || tasks == 0) return 0;
+  constexpr std::uint64_t kChunkOverhead = 64;        // deflate's worst-case growth is far below this per chunk
+  constexpr std::uint64_t kAllocatorSlack = 1 << 20;  // HDF5 allocates raw data in blocks
+  const std::uint64_t fields = layout::trajectory_fields(c.trajectory_layout).size() + 1;
+  if (c.trajectory_slots) {
+    const auto slot = static_cast<std::uint64_t>(c.trajectory_layout.max_samples);
+    return tasks * (slot * (4 + values_per_row(c) * 8 * 1001 / 1000) + fields * kChunkOverhead) + kAllocatorSlack;
+  }
+  // Whole chunks, each possibly placed on a page boundary (the file's alignment).
+  const std::uint64_t rows = chunk_aligned(samples), chunks = rows / layout::kSampleChunkRows;
+  return rows * (4 + values_per_row(c) * 8 * 1001 / 1000) + chunks * fields * (kChunkOverhead + h5::kPageBytes) + kAllocatorSlack;
+}
+
+void write_trajectories(StoreFile& file, StoreContents& c, std::span<const std::size_t> task_rows,
+                        std::span<const simulate::Trajectory* const> trajectories) {
+  if (!c.keep_trajectories || task_rows.empty()) return;
+  Table written(layout::kTrajectoriesGroup);
+  auto& counts = std::get<std::vector<std::int64_t>>(written.add_column(layout::kSampleCount, ColumnKind::Int64, task_rows.size()).values);
+  for (std::size_t i = 0; i < task_rows.size(); ++i) counts[i] = static_cast<std::int64_t>(trajectories[i]->samples);
+  if (c.trajectory_slots) {
+    for (std::size_t i = 0; i < task_rows.size(); ++i) write_slot(file, c, task_rows[i], *trajectories[i]);
+  } else {
+    auto& offsets = std::get<std::vector<std::int64_t>>(written.add_column(layout::kSampleOffset, ColumnKind::Int64, 0).values);
+    append_samples(file, c, trajectories, offsets);
+  }
+  file.write_rows(layout::kTrajectoriesGroup, task_rows, written);
+}
+
 simulate::Trajectory read_trajectory(StoreFile& file, const StoreContents& c, std::size_t task_row) {
   const auto max_samples = static_cast<std::size_t>(c.trajectory_layout.max_samples);
   std::int64_t samples = 0;
   h5::read_slab(file.dataset(dataset_of(layout::kSampleCount)), H5T_NATIVE_INT64, task_row, &samples);
   if (samples < 0 || static_cast<std::size_t>(samples) > max_samples)
     throw InputError({file.path(), 0, "/" + dataset_of(layout::kSampleCount)},
-                     fmt::format("row {} says {} samples, the datasets hold {}", task_row, samples, max_samples));
+                     fmt::format("row {} says {} samples, the store holds at most {}", task_row, samples, max_samples));
   simulate::Trajectory t;
+  if (c.trajectory_slots) {
+    t.samples = static_cast<std::size_t>(samples);
+    for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout)) {
+      std::vector<double>& values = t.*f.values;
+      values.resize(max_samples * values_per_sample(f));
+      h5::read_slab(file.dataset(dataset_of(f.name)), H5T_NATIVE_DOUBLE, task_row, values.data());
+      values.resize(t.samples * values_per_sample(f));
+    }
+    t.bos_vertices.resize(max_samples);
+    h5::read_slab(file.dataset(dataset_of(layout::kBosVertices)), H5T_NATIVE_INT, task_row, t.bos_vertices.data());
+    t.bos_vertices.resize(t.samples);
+    return t;
+  }
+  // A pending task has no samples, whatever a writer killed while writing them left in its row.
+  if (c.task_status(task_row) == RowStatus::Pending) return t;
+  std::int64_t offset = 0;
+  h5::read_slab(file.dataset(dataset_of(layout::kSampleOffset)), H5T_NATIVE_INT64, task_row, &offset);
+  // The committed rows lie within every sample dataset; a damaged offset may not.
+  auto samples_of = [&](std::string_view name) {
+    hid_t dataset = file.dataset(dataset_of(name));
+    const hsize_t rows = h5::dataset_dims(dataset).at(0);
+    if (offset < 0 || static_cast<std::uint64_t>(offset) + static_cast<std::uint64_t>(samples) > rows)
+      throw InputError({file.path(), 0, "/" + dataset_of(layout::kSampleOffset)},
+                       fmt::format("row {} says samples {} to {}, but {} has {} rows", task_row, offset, offset + samples,
+                                   dataset_of(name), rows));
+    return dataset;
+  };
   t.samples = static_cast<std::size_t>(samples);
   for (const layout::TrajectoryField& f : layout::trajectory_fields(c.trajectory_layout)) {
     std::vector<double>& values = t.*f.values;
-    values.resize(max_samples * values_per_sample(f));
-    h5::read_slab(file.dataset(dataset_of(f.name)), H5T_NATIVE_DOUBLE, task_row, values.data());
     values.resize(t.samples * values_per_sample(f));
+    h5::read_row_block(samples_of(f.name), H5T_NATIVE_DOUBLE, static_cast<hsize_t>(offset), t.samples, values.data());
   }
-  t.bos_vertices.resize(max_samples);
-  h5::read_slab(file.dataset(dataset_of(layout::kBosVertices)), H5T_NATIVE_INT, task_row, t.bos_vertices.data());
   t.bos_vertices.resize(t.samples);
+  h5::read_row_block(samples_of(layout::kBosVertices), H5T_NATIVE_INT, static_cast<hsize_t>(offset), t.samples, t.bos_vertices.data());
   return t;
 }
 

@@ -8,6 +8,7 @@
 #include "core/common/input_error.h"
 #include "results/h5/error.h"
 #include "results/h5/io.h"
+#include "results/layout.h"
 #include "results/store.h"
 #include "results/store_file.h"
 
@@ -23,7 +24,41 @@ struct Damage {
 
 struct Walk {
   VerifyReport& report;
+  hid_t root = -1;
 };
+
+// In a samples table (format 4) a damaged chunk holds samples of several
+// tasks: "(samples of task rows 3, 4 of 30)" names the committed ones. Empty
+// for any other dataset, or when the rows cannot be told.
+std::string tasks_holding(const Walk& walk, const std::string& name, hsize_t first, hsize_t count) {
+  const std::string group = std::string("/") + layout::kTrajectoriesGroup + "/";
+  const std::string offsets_name = group + layout::kSampleOffset;
+  if (!name.starts_with(group) || !h5::has_object(walk.root, offsets_name)) return {};
+  for (const char* per_task : {layout::kSampleCount, layout::kSampleOffset, layout::kCoordinateNames, layout::kMuscleNames})
+    if (name == group + per_task) return {};  // rows of these are task rows (or names)
+  try {
+    h5::Handle offsets_set = h5::open_dataset(walk.root, offsets_name);
+    h5::Handle counts_set = h5::open_dataset(walk.root, group + layout::kSampleCount);
+    h5::Handle status_set = h5::open_dataset(walk.root, "/tasks/status");
+    const std::size_t tasks = h5::element_count(h5::dataset_dims(offsets_set.get()));
+    if (h5::dataset_dims(offsets_set.get()) != h5::dataset_dims(counts_set.get())) return {};
+    std::vector<std::int64_t> offsets(tasks), counts(tasks);
+    h5::read_whole(offsets_set.get(), H5T_NATIVE_INT64, offsets.data());
+    h5::read_whole(counts_set.get(), H5T_NATIVE_INT64, counts.data());
+    std::vector<std::string> status = h5::read_strings(status_set.get());
+    if (status.size() != tasks) return {};
+    std::vector<std::string> rows;
+    for (std::size_t row = 0; row < tasks; ++row) {
+      if (status[row] == layout::kPending || counts[row] <= 0 || offsets[row] < 0) continue;
+      const auto begin = static_cast<hsize_t>(offsets[row]), end = begin + static_cast<hsize_t>(counts[row]);
+      if (begin < first + count && end > first) rows.push_back(std::to_string(row));
+    }
+    if (rows.empty()) return " (samples of no committed task)";
+    return fmt::format(" (samples of task row{} {} of {})", rows.size() == 1 ? "" : "s", join(rows, ", "), tasks);
+  } catch (const h5::Error&) {
+    return {};
+  }
+}
 
 void read_attributes(hid_t object, const std::string& object_name, Walk& walk) {
   H5O_info_t info{};
@@ -78,7 +113,10 @@ void read_dataset(hid_t dataset, const std::string& name, Walk& walk) {
         h5::own_dataspace(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), "making a dataspace");
     buffer.resize(h5::element_count(count) * element_bytes);
     if (H5Dread(dataset, type.get(), memory_space.get(), file_space.get(), H5P_DEFAULT, buffer.data()) < 0)
-      throw Damage{name, fmt::format("{}: {}", rows_text(first, count[0], dims), h5::take_error_stack())};
+    {
+      std::string stack = h5::take_error_stack();
+      throw Damage{name, fmt::format("{}{}: {}", rows_text(first, count[0], dims), tasks_holding(walk, name, first, count[0]), stack)};
+    }
     walk.report.bytes += buffer.size();
   }
 }
@@ -117,7 +155,7 @@ VerifyReport verify_store(const std::string& path) {
   h5::quiet_this_thread();
   VerifyReport report;
   StoreFile file = StoreFile::open_read_only(path);
-  Visitor visitor{{report}, nullptr};
+  Visitor visitor{{report, file.root()}, nullptr};
   herr_t walked = H5Ovisit2(file.root(), H5_INDEX_CRT_ORDER, H5_ITER_INC, visit_guarded, &visitor, H5O_INFO_BASIC);
   try {
     if (visitor.failure) std::rethrow_exception(visitor.failure);

@@ -152,6 +152,36 @@ Handle create_unfilled_dataset(hid_t parent, const std::string& name, hid_t file
   return make_dataset(parent, name, file_type, dims, fill_value, Storage::Checksummed, Filling::ByCaller);
 }
 
+Handle create_row_table(hid_t parent, const std::string& name, hid_t file_type, const Dims& per_row, hsize_t chunk_rows,
+                        const void* fill_value) {
+  Dims dims{0}, max_dims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(chunk_rows, 1)};
+  for (hsize_t d : per_row) {
+    dims.push_back(d);
+    max_dims.push_back(d == 0 ? H5S_UNLIMITED : d);  // a chunk cannot be wider than a fixed dimension of 0
+    chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  Handle space = own_dataspace(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), "making a dataspace");
+  Handle dcpl = own_plist(H5Pcreate(H5P_DATASET_CREATE), "making dataset properties");
+  check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "setting the chunk shape");
+  check(H5Pset_shuffle(dcpl.get()), "adding the shuffle filter");
+  check(H5Pset_deflate(dcpl.get(), kDeflateLevel), "adding the deflate filter");
+  check(H5Pset_fletcher32(dcpl.get()), "adding the Fletcher32 checksum");
+  check(H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_INCR), "setting the allocation time");
+  check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_IFSET), "setting the fill time");
+  if (fill_value) check(H5Pset_fill_value(dcpl.get(), file_type, fill_value), "setting the fill value");
+  check(H5Pset_obj_track_times(dcpl.get(), 0), "turning off time tracking");
+  return own_dataset(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                     "creating dataset " + name);
+}
+
+void set_row_count(hid_t dataset, hsize_t rows) {
+  Dims dims = dataset_dims(dataset);
+  if (dims.empty()) fail("resizing the scalar " + object_name(dataset));
+  if (dims[0] == rows) return;
+  dims[0] = rows;
+  check(H5Dset_extent(dataset, dims.data()), "resizing " + object_name(dataset));
+}
+
 Handle open_dataset(hid_t parent, const std::string& name) {
   return own_dataset(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "opening dataset " + name);
 }
@@ -258,6 +288,38 @@ void write_slab(hid_t dataset, hid_t memory_type, hsize_t index, const void* dat
 
 void read_slab(hid_t dataset, hid_t memory_type, hsize_t index, void* data) {
   auto [file_space, memory_space] = slab_spaces(dataset, index);
+  if (H5Sget_select_npoints(file_space.get()) == 0) return;
+  check(H5Dread(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), "reading " + object_name(dataset));
+}
+
+namespace {
+
+std::pair<Handle, Handle> row_block_spaces(hid_t dataset, hsize_t first, hsize_t count) {
+  Dims dims = dataset_dims(dataset);
+  if (dims.empty() || first + count > dims[0])
+    fail(fmt::format("rows {} to {} of {}, which has {}", first, first + count, object_name(dataset), dims.empty() ? 0 : dims[0]));
+  Handle file_space = dataset_space(dataset);
+  Dims start(dims.size(), 0);
+  Dims block = dims;
+  start[0] = first;
+  block[0] = count;
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr),
+        "selecting rows of " + object_name(dataset));
+  return {std::move(file_space), simple_space(block)};
+}
+
+}  // namespace
+
+void write_row_block(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count, const void* data) {
+  if (count == 0) return;
+  auto [file_space, memory_space] = row_block_spaces(dataset, first, count);
+  if (H5Sget_select_npoints(file_space.get()) == 0) return;
+  check(H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), "writing " + object_name(dataset));
+}
+
+void read_row_block(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count, void* data) {
+  if (count == 0) return;
+  auto [file_space, memory_space] = row_block_spaces(dataset, first, count);
   if (H5Sget_select_npoints(file_space.get()) == 0) return;
   check(H5Dread(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), "reading " + object_name(dataset));
 }

@@ -40,6 +40,14 @@ Handle create_dataset(hid_t parent, const std::string& name, hid_t file_type, co
 // pieces it can report on); the fill value is still recorded for readers.
 Handle create_unfilled_dataset(hid_t parent, const std::string& name, hid_t file_type, const Dims& dims, const void* fill_value);
 Handle open_dataset(hid_t parent, const std::string& name);
+// A table of rows that grows at its end (the trajectories' samples): `per_row`
+// the shape of one row, `chunk_rows` rows per chunk, compressed (shuffle +
+// deflate) and checksummed; it starts with no rows. Writers write whole chunks
+// only, so HDF5 never reads a chunk back to merge a partial write into it.
+Handle create_row_table(hid_t parent, const std::string& name, hid_t file_type, const Dims& per_row, hsize_t chunk_rows,
+                        const void* fill_value);
+// Sets the first dimension to `rows` (growing, or dropping chunks beyond it).
+void set_row_count(hid_t dataset, hsize_t rows);
 
 Dims dataset_dims(hid_t dataset);
 H5T_class_t dataset_type_class(hid_t dataset);
@@ -67,6 +75,9 @@ void write_range(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count,
 // N-D datasets: the whole slab at `index` of the first dimension.
 void write_slab(hid_t dataset, hid_t memory_type, hsize_t index, const void* data);
 void read_slab(hid_t dataset, hid_t memory_type, hsize_t index, void* data);
+// N-D datasets: `count` whole rows of the first dimension from `first` on.
+void write_row_block(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count, const void* data);
+void read_row_block(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count, void* data);
 
 std::vector<char> pack_strings(std::span<const std::string> values, std::size_t width);
 std::vector<std::string> unpack_strings(const std::vector<char>& packed, std::size_t width);

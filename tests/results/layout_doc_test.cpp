@@ -52,6 +52,10 @@ TEST(LayoutDocument, NamesEveryDatasetAndAttributeOfAStore) {
   for (const std::string& attribute : attributes_of(file, "/")) EXPECT_NE(doc.find("`@" + attribute + "`"), std::string::npos) << attribute;
   for (const std::string& attribute : attributes_of(file, "study"))
     EXPECT_NE(doc.find("`study@" + attribute + "`"), std::string::npos) << attribute;
+  for (const std::string& attribute : attributes_of(file, "trajectories"))
+    if (attribute != layout::kUnitsAttribute && attribute != layout::kDescriptionAttribute) {
+      EXPECT_NE(doc.find("`trajectories@" + attribute + "`"), std::string::npos) << attribute;
+    }
   H5Fclose(file);
   EXPECT_GT(names.datasets.size(), 60u);
   for (const std::string& dataset : names.datasets) EXPECT_NE(doc.find("`" + dataset + "`"), std::string::npos) << dataset;

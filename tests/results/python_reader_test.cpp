@@ -91,6 +91,7 @@ TEST(PythonReader, ReadsEveryTableAndATrajectoryWhileAWriterHoldsTheStore) {
   expected["foreign_file"] = foreign_hdf5_file(dir);
   expected["format_v1_store"] = test::source_path("tests/data/format_v1.h5");  // opened read-only
   expected["format_v2_store"] = test::source_path("tests/data/format_v2.h5");
+  expected["format_v3_store"] = test::source_path("tests/data/format_v3.h5");
   test::write_text(dir + "/expected.json", expected.dump(1));
 
   std::string command = "PYTHONPATH='" + test::source_path("tools/python") + "' /usr/bin/python3 -B '" +

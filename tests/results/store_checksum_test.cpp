@@ -6,6 +6,9 @@
 #include <hdf5.h>
 
 #include <filesystem>
+#include <optional>
+#include <sstream>
+#include <vector>
 #include <fstream>
 
 #include "tests/support/test_paths.h"
@@ -27,8 +30,9 @@ const std::string& real_store() {
   return path;
 }
 
-// A copy of the real store with one byte of chunk `chunk` of `dataset` flipped.
-std::string with_flipped_byte(const std::string& name, const char* dataset, hsize_t chunk) {
+// A copy of the real store with one byte of a chunk of `dataset` flipped: the
+// chunk numbered `chunk`, or with `row` given the one holding that row.
+std::string with_flipped_byte(const std::string& name, const char* dataset, hsize_t chunk, std::optional<hsize_t> row = {}) {
   static int copies = 0;
   std::string path = test::temp_dir(name + std::to_string(++copies)) + "/damaged.h5";
   std::filesystem::copy_file(real_store(), path);
@@ -38,7 +42,17 @@ std::string with_flipped_byte(const std::string& name, const char* dataset, hsiz
   hsize_t size = 0;
   unsigned mask = 0;
   hid_t space = H5Dget_space(d);
-  EXPECT_GE(H5Dget_chunk_info(d, space, chunk, nullptr, &mask, &address, &size), 0) << dataset;
+  if (row) {
+    hid_t dcpl = H5Dget_create_plist(d);
+    std::vector<hsize_t> chunk_dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
+    H5Pget_chunk(dcpl, static_cast<int>(chunk_dims.size()), chunk_dims.data());
+    H5Pclose(dcpl);
+    std::vector<hsize_t> coords(chunk_dims.size(), 0);
+    coords[0] = *row / chunk_dims[0] * chunk_dims[0];
+    EXPECT_GE(H5Dget_chunk_info_by_coord(d, coords.data(), &mask, &address, &size), 0) << dataset;
+  } else {
+    EXPECT_GE(H5Dget_chunk_info(d, space, chunk, nullptr, &mask, &address, &size), 0) << dataset;
+  }
   H5Sclose(space);
   H5Dclose(d);
   H5Fclose(file);
@@ -80,23 +94,58 @@ TEST(StoreChecksums, AFlippedByteInTheSummaryIsReportedByVerifyAndStatus) {
   expect_damage_named(test::run_stancesweep("status " + shell_quoted(path)), "/study/summary", "status");
 }
 
+// Each task's first sample row and sample count in the samples table.
+std::vector<std::pair<hsize_t, hsize_t>> sample_rows(const std::string& path) {
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  std::vector<std::int64_t> offsets(30), counts(30);
+  for (auto [name, out] : {std::pair{"/trajectories/sample_offset", &offsets}, std::pair{"/trajectories/sample_count", &counts}}) {
+    hid_t d = H5Dopen2(file, name, H5P_DEFAULT);
+    EXPECT_GE(H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()), 0) << name;
+    H5Dclose(d);
+  }
+  H5Fclose(file);
+  std::vector<std::pair<hsize_t, hsize_t>> rows;
+  for (std::size_t i = 0; i < offsets.size(); ++i) rows.emplace_back(offsets[i], counts[i]);
+  return rows;
+}
+
 TEST(StoreChecksums, AFlippedByteInATrajectoryIsReportedByVerifyAndExport) {
   // Row 3 of the tasks table: hill-base at D = 0.1 m (rows are in plan order).
+  // A chunk of the samples table holds samples of several tasks (in commit
+  // order): verify names the committed tasks whose samples it holds; a task
+  // with no sample in that chunk still exports.
+  const std::vector<std::pair<hsize_t, hsize_t>> rows = sample_rows(real_store());
+  const hsize_t damaged_chunk = rows[3].first / 256;
+  auto in_damaged_chunk = [&](std::size_t task) {
+    return rows[task].second > 0 && rows[task].first / 256 <= damaged_chunk && (rows[task].first + rows[task].second - 1) / 256 >= damaged_chunk;
+  };
+  std::size_t other = 0;
+  while (other < rows.size() && (in_damaged_chunk(other) || rows[other].second == 0)) ++other;
+  ASSERT_LT(other, rows.size()) << "every task has samples in the chunk of row 3";
+  // Its natural key, from the tasks table (the CSV's line other + 1 after the header).
+  test::CommandResult keys =
+      test::run_stancesweep("query " + shell_quoted(real_store()) + " --table tasks --columns config_id,displacement --format csv");
+  ASSERT_EQ(keys.exit_code, 0) << keys.err;
+  std::istringstream lines(keys.out);
+  std::string line;
+  for (std::size_t i = 0; i <= other + 1; ++i) std::getline(lines, line);
+  const std::string other_config = line.substr(0, line.find(',')), other_displacement = line.substr(line.find(',') + 1);
   for (const char* dataset : {"/trajectories/q", "/trajectories/time", "/trajectories/bos_vertices"}) {
-    std::string path = with_flipped_byte("checksum-trajectory", dataset, 3);
+    std::string path = with_flipped_byte("checksum-trajectory", dataset, 0, rows[3].first);
     test::CommandResult verify = test::run_stancesweep("verify " + shell_quoted(path));
     expect_damage_named(verify, dataset, "verify");
-    EXPECT_NE(verify.err.find("row 3 of 30"), std::string::npos) << verify.err;
+    EXPECT_NE(verify.err.find("(samples of task row"), std::string::npos) << verify.err;
+    EXPECT_TRUE(verify.err.find(" 3,") != std::string::npos || verify.err.find(" 3 of 30") != std::string::npos) << verify.err;
     std::string out = std::filesystem::path(path).parent_path() / "motion.csv";
     expect_damage_named(
         test::run_stancesweep("export " + shell_quoted(path) + " --config hill-base --displacement 0.1 --format csv -o " + shell_quoted(out)),
         dataset, "export");
     EXPECT_FALSE(std::filesystem::exists(out)) << "a damaged trajectory was exported";
-    // The damage is local: the other tasks still read.
-    std::string other = std::filesystem::path(path).parent_path() / "other.csv";
-    test::CommandResult intact =
-        test::run_stancesweep("export " + shell_quoted(path) + " --config hill-base --displacement 0.2 --format csv -o " + shell_quoted(other));
-    EXPECT_EQ(intact.exit_code, 0) << intact.err;
+    // The damage is local: a task with no sample in the damaged chunk still reads.
+    std::string intact_out = std::filesystem::path(path).parent_path() / "other.csv";
+    test::CommandResult intact = test::run_stancesweep("export " + shell_quoted(path) + " --config " + other_config + " --displacement " +
+                                                       other_displacement + " --format csv -o " + shell_quoted(intact_out));
+    EXPECT_EQ(intact.exit_code, 0) << other_displacement << ": " << intact.err;
   }
 }
 

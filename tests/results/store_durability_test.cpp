@@ -20,6 +20,7 @@
 
 #include "core/common/input_error.h"
 #include "results/store.h"
+#include "results/verify.h"
 #include "results/write_lock.h"
 #include "tests/results/store_fixture.h"
 #include "tests/support/test_paths.h"
@@ -468,6 +469,31 @@ void check_after_write_kill(const std::string& path, const StudyDefinition& stud
   seen.partial_batch |= done_in_a > 0 && done_in_a < 4;
 }
 
+// Resuming after the kill: the tasks still pending are committed, and every
+// trajectory then reads back as committed (whatever the killed writer appended
+// to the samples table is written over or left unused), the file intact.
+void resume_after_write_kill(const std::string& path, const StudyDefinition& study, int write) {
+  {
+    Store store = Store::open(path, Store::Access::ReadWrite);
+    std::vector<TaskResult> rest;
+    for (std::size_t i = 0; i < 14; ++i)
+      if (store.task(study.tasks[i].task_id).state.status == RowStatus::Pending) rest.push_back(test::result_for(study, study.tasks[i]));
+    store.commit_tasks(rest);
+  }
+  Store store = Store::open(path, Store::Access::ReadOnly);
+  for (std::size_t i = 0; i < 14; ++i) {
+    TaskRecord r = store.task(study.tasks[i].task_id);
+    ASSERT_NE(r.state.status, RowStatus::Pending) << "resumed after a kill before write " << write << ": task " << i;
+    TaskResult want = i < 6 && r.state.status == RowStatus::Failed ? earlier_result(study, i) : test::result_for(study, study.tasks[i]);
+    simulate::Trajectory trajectory = store.trajectory(study.tasks[i].task_id);
+    EXPECT_TRUE(trajectory.samples == want.trajectory.samples && same_bits(trajectory.q, want.trajectory.q) &&
+                same_bits(trajectory.time_s, want.trajectory.time_s) && trajectory.bos_vertices == want.trajectory.bos_vertices)
+        << "resumed after a kill before write " << write << ": task " << i;
+  }
+  VerifyReport report = verify_store(path);
+  EXPECT_TRUE(report.intact) << "resumed after a kill before write " << write << ": " << report.damaged_object << ": " << report.problem;
+}
+
 TEST(StoreDurability, KilledBeforeEachWriteOfACommitNothingHalfCommittedCounts) {
   if (!ptrace_allowed()) GTEST_SKIP() << "ptrace is not permitted here";
   StudyDefinition study = test::make_study();
@@ -487,6 +513,7 @@ TEST(StoreDurability, KilledBeforeEachWriteOfACommitNothingHalfCommittedCounts) 
     KillPoint point = run_until_write(write, [&] { return commit_three_batches(path, study); });
     ASSERT_TRUE(point.reached) << write;
     check_after_write_kill(path, study, write, seen);
+    resume_after_write_kill(path, study, write);
     if (HasFailure()) FAIL() << "after a kill before write " << write << " of " << full.writes;
   }
   std::printf("killed before each of %d writes\n", full.writes);

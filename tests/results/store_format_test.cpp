@@ -2,7 +2,9 @@
 // made by the dry physics from tests/data/format_vN.toml) keep opening,
 // answering queries with the numbers they were written with, and taking commits.
 // Format 1 predates the units attributes and the renamed target column; format
-// 2 has them but is contiguous and without checksums, its texts scalars.
+// 2 has them but is contiguous and without checksums, its texts scalars; format
+// 3 is checksummed and compressed but holds each task's trajectory in a slot of
+// max_samples (format 4: one table of samples with offsets).
 //
 // Made with: STANCESWEEP_DRY_FAIL_DISPLACEMENTS=0.1 stancesweep run format_vN.toml
 // -o format_vN.h5 --threads 1 --dry-physics, in a folder holding a copy of
@@ -10,10 +12,12 @@
 // that build's `query --format csv` output (task ids unquoted).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
 
+#include "results/layout.h"
 #include "results/store.h"
 #include "results/verify.h"
 #include "tests/support/test_paths.h"
@@ -85,13 +89,49 @@ TEST_P(StoreOldFormat, TrajectoriesReadBack) {
   EXPECT_EQ(t.time_s.front(), -0.25);  // the perturbation starts at -duration
 }
 
-// verify reads every byte of an old store, which has no checksums, and says so.
-TEST_P(StoreOldFormat, VerifyReadsItAndSaysItHasNoChecksums) {
+// verify reads every byte of an old store; one of format 1 or 2 has no
+// checksums, and it says so.
+TEST_P(StoreOldFormat, VerifyReadsItAndSaysWhetherItHasChecksums) {
   VerifyReport r = verify_store(copy_of_store(GetParam(), "verify"));
   EXPECT_TRUE(r.intact) << r.damaged_object << ": " << r.problem;
   EXPECT_GT(r.datasets, 60u);
-  EXPECT_EQ(r.unchecksummed_datasets + 1, r.datasets);  // all but the empty overrides list hold elements
+  if (GetParam() < 3)
+    EXPECT_EQ(r.unchecksummed_datasets + 1, r.datasets);  // all but the empty overrides list hold elements
+  else
+    EXPECT_EQ(r.unchecksummed_datasets, 0u);
   EXPECT_GT(r.bytes, 100'000u);
+}
+
+// Its trajectories read from their slots exactly as a format-4 store's from
+// its samples table: an extension rewrites it as format 4 and every committed
+// trajectory reads back bit for bit.
+TEST_P(StoreOldFormat, AnExtensionRewritesItWithASamplesTable) {
+  std::string path = copy_of_store(GetParam(), "extend");
+  std::vector<simulate::Trajectory> before;
+  StudyDefinition study;
+  {
+    Store store = Store::open(path, Store::Access::ReadOnly);
+    study = store.definition();
+    for (const TaskRecord& t : store.tasks()) before.push_back(store.trajectory(t.definition.task_id));
+  }
+  Store::extend(path, study).close();
+  Store store = Store::open(path, Store::Access::ReadOnly);
+  EXPECT_EQ(store.metadata().format_version, layout::kFormatVersion);
+  std::vector<TaskRecord> tasks = store.tasks();
+  ASSERT_EQ(tasks.size(), before.size());
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    simulate::Trajectory t = store.trajectory(tasks[i].definition.task_id);
+    EXPECT_EQ(t.samples, before[i].samples) << i;
+    EXPECT_TRUE(t.time_s == before[i].time_s && t.bos_vertices == before[i].bos_vertices) << i;
+    EXPECT_EQ(t.q.size(), before[i].q.size()) << i;
+    EXPECT_TRUE(std::equal(t.q.begin(), t.q.end(), before[i].q.begin(), before[i].q.end(),
+                           [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }))
+        << i;
+    samples += t.samples;
+  }
+  EXPECT_GT(samples, 0u);
+  EXPECT_TRUE(verify_store(path).intact);
 }
 
 // A writer commits to an old store in its own layout: the retried failed tasks
@@ -121,7 +161,7 @@ TEST_P(StoreOldFormat, TakesCommitsInItsOwnLayout) {
   EXPECT_TRUE(verify_store(path).intact);
 }
 
-INSTANTIATE_TEST_SUITE_P(Versions, StoreOldFormat, ::testing::Values(1, 2), [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(Versions, StoreOldFormat, ::testing::Values(1, 2, 3), [](const auto& info) {
   return "Format" + std::to_string(info.param);
 });
 

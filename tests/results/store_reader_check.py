@@ -63,22 +63,30 @@ def main(store, expected_file):
         check(False, "a foreign HDF5 file was read as a store")
     except ss.StoreFormatError as e:
         check(want["foreign_file"] in str(e), f"the error names the file: {e}")
-    check_formats(store, want["format_v1_store"], want["format_v2_store"])
+    check_formats(store, want["format_v1_store"], want["format_v2_store"], want["format_v3_store"])
     print("stancesweep_store: every check passed")
 
 
-def check_formats(store, v1_store, v2_store):
+def check_formats(store, v1_store, v2_store, v3_store):
     """A store of format 2 or later carries units; a format-1 store reads under the format-2 column
-    names; format 3 is chunked and checksummed, its texts one-element datasets where 1 and 2 have scalars."""
-    check(ss.metadata(store)["format_version"] >= 3, "the C++ tests write format 3 or later")
+    names; format 3 is chunked and checksummed, its texts one-element datasets where 1 and 2 have scalars;
+    format 4 holds the trajectories as one table of samples, format 3 and before one slot per task."""
+    check(ss.metadata(store)["format_version"] >= 4, "the C++ tests write format 4 or later")
     with h5py.File(store, "r") as f:
         check(f["tasks/status"].fletcher32 and f["trajectories/q"].compression == "gzip", "format 3 checksums and compresses")
         check(f["study/spec_text"].shape == (1,), f"format 3 texts: {f['study/spec_text'].shape}")
-    for old, version in ((v1_store, 1), (v2_store, 2)):
+        group = f["trajectories"]
+        done = f["tasks/status"][()] != b"pending"
+        used = int(group["sample_count"][()][done].sum())
+        check(group["time"].ndim == 1 and used <= group["time"].shape[0] < used + 256 * 2,
+              f"format 4 samples table: {group['time'].shape[0]} rows for {used} samples in two commits")
+    with h5py.File(v3_store, "r") as f:
+        check(f["trajectories/time"].ndim == 2 and "sample_offset" not in f["trajectories"], "format 3 slots")
+    for old, version in ((v1_store, 1), (v2_store, 2), (v3_store, 3)):
         meta = ss.metadata(old)
         check(meta["format_version"] == version, f"tests/data/format_v{version}.h5 is format {version}")
         check("[perturbation]" in meta["spec_text"] and meta["updated_utc"].startswith("20"),
-              f"format {version} scalar texts: {meta['updated_utc']!r}")
+              f"format {version} texts: {meta['updated_utc']!r}")
         check(len(ss.tasks(old)) == 12 and ss.trajectory(old, int(ss.tasks(old).task_id[0]))["time"][0] == -0.25,
               f"format {version} tables and trajectories")
     check(ss.units(v2_store, "tasks")["time_to_fall"] == "s", "format 2 has units")

@@ -23,7 +23,9 @@ FORMAT_NAME = "stancesweep-results"
 # 3: chunked, checksummed, trajectories compressed (h5py reads them the same
 # way), the study's texts one-element datasets where earlier versions have
 # scalars (_text_dataset reads both).
-SUPPORTED_FORMAT_VERSIONS = (1, 2, 3)
+# 4: trajectories as one table of samples with per-task sample_offset and
+# sample_count (before: one padded slot per task); trajectory() reads both.
+SUPPORTED_FORMAT_VERSIONS = (1, 2, 3, 4)
 ROW_TABLES = ("configs", "levels", "tasks", "overall")
 MATRIX_TABLES = {"activations": "activation", "tendon_forces": "tendon_force"}
 # Stored as uint8 0/1 (portable to MATLAB and h5dump); read back as bool.
@@ -120,7 +122,16 @@ def trajectory(path, task_id):
         row = _task_row(f, int(task_id), path)
         group = f["trajectories"]
         samples = int(group["sample_count"][row])
-        out = {field: group[field][row, :samples] for field in TRAJECTORY_FIELDS if field in group}
+        if "sample_offset" in group:
+            # Format 4: one table of samples; the task's rows are found by its offset. A pending
+            # task has none, whatever a writer stopped mid-commit left in its row.
+            if f["tasks/status"][row] == b"pending":
+                samples = 0
+            first = int(group["sample_offset"][row])
+            out = {field: group[field][first:first + samples] for field in TRAJECTORY_FIELDS if field in group}
+        else:
+            # Formats 1 to 3: one slot of max_samples per task, NaN beyond its samples.
+            out = {field: group[field][row, :samples] for field in TRAJECTORY_FIELDS if field in group}
         out["coordinate_names"] = [_text(n) for n in group["coordinate_names"][()]]
         out["muscle_names"] = [_text(n) for n in group["muscle_names"][()]] if "muscle_names" in group else []
         return out
