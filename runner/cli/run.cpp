@@ -195,7 +195,8 @@ struct StudyToResume {
   bool extends = false;  // the store must be extended to it first
 };
 
-// The recorded spec_file is as it was given to run; when that was relative, the
+// Stores written before the spec_file was recorded absolute hold it as given to
+// run; when that was relative, the
 // folder it was relative to is found again from the store's absolute model
 // path: the one from which the specification's model.file leads to it. Then a
 // relative model.file resolves as it did when the sweep started, from any folder.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <map>
 
 #include "runner/spec/sha256.h"
@@ -13,7 +14,8 @@ namespace {
 
 results::Provenance provenance_of(const spec::SweepSpec& spec, const std::string& tool_version) {
   results::Provenance p;
-  p.spec_file = spec.source_file;
+  // Absolute, so that resume from any folder finds the file to check it for edits.
+  p.spec_file = spec.source_file.empty() ? spec.source_file : std::filesystem::absolute(spec.source_file).lexically_normal().string();
   p.spec_text = spec.source_text;
   p.effective_toml = spec.effective_toml;
   p.spec_sha256 = spec.sha256;

@@ -262,19 +262,23 @@ TEST(ResumeCommand, RefusesASpecificationFileEditedSinceTheSweepStartedUnlessGiv
   EXPECT_EQ(resume(s).exit_code, 0) << "the store's study is now the file's";
 }
 
-// A relative specification path with an absolute model.file cannot be located from
-// another folder: resume says it cannot check the file for edits instead of staying silent.
-TEST(ResumeCommand, WarnsWhenItCannotFindARelativeSpecificationFileToCheck) {
-  CliSweep s = make_sweep("cli-spec-out-of-reach", {{300}, {0.0}});
+// A specification given by a relative path is recorded by its absolute path,
+// so resume from another folder (here with an absolute model.file, which gives
+// no clue to the starting folder) still finds it and refuses it once edited.
+TEST(ResumeCommand, DetectsAnEditedRelativeSpecificationFileFromAnyFolder) {
+  CliSweep s = make_sweep("cli-spec-relative-edited", {{300}, {0.0}});
   const std::string folder = std::filesystem::path(s.spec).parent_path().string();
   const std::string name = std::filesystem::path(s.spec).filename().string();
   ASSERT_EQ(std::system(("cd '" + folder + "' && '" + STANCESWEEP_EXECUTABLE + "' optimize '" + name +
                          "' -o store.h5 --dry-physics 2>/dev/null >/dev/null").c_str()),
             0);
+  EXPECT_EQ(read(folder + "/store.h5").definition().provenance.spec_file, s.spec) << "recorded absolute";
+  write_text(s.spec, read_text(s.spec) + "\n[simulation]\nt_end_s = 3.0\n");
   CommandResult elsewhere = run_stancesweep("resume '" + folder + "/store.h5' --dry-physics");
-  EXPECT_EQ(elsewhere.exit_code, 0) << elsewhere.err;
-  EXPECT_NE(elsewhere.err.find("an edit to it since cannot be detected"), std::string::npos) << elsewhere.err;
-  EXPECT_NE(elsewhere.err.find(name), std::string::npos) << elsewhere.err;
+  EXPECT_EQ(elsewhere.exit_code, 2) << elsewhere.err;
+  EXPECT_NE(elsewhere.err.find("has changed since this sweep started"), std::string::npos) << elsewhere.err;
+  EXPECT_EQ(elsewhere.err.find("cannot be detected"), std::string::npos) << elsewhere.err;
+  EXPECT_EQ(read(folder + "/store.h5").task_counts().pending, 4u) << "nothing ran";
 }
 
 TEST(RunCommand, ResumeRunsOrResumesAndIsIdempotent) {
