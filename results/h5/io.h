@@ -1,8 +1,9 @@
 #pragma once
-// The few HDF5 operations the store is built from. Every dataset is created
-// with its final size, chunked with a Fletcher32 checksum per chunk, allocated
-// early and filled at allocation, so later writes of uncompressed datasets
-// overwrite raw data in place (see schemas/results-layout.md).
+// The few HDF5 operations the store is built from. Every dataset but the row
+// tables that grow (create_row_table) is created with its final size, chunked
+// with a Fletcher32 checksum per chunk, allocated early and filled at
+// allocation, so later writes of uncompressed datasets overwrite raw data in
+// place (see schemas/results-layout.md).
 #include <hdf5.h>
 
 #include <cstddef>
