@@ -261,6 +261,7 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
   c.muscle_groups = ordered_groups(study, path);
   c.keep_trajectories = study.keep_trajectories;
   if (c.keep_trajectories) c.trajectory_layout = study.trajectory_layout;
+  c.next_sample_row = 0;
   return c;
 }
 
