@@ -25,9 +25,13 @@ inline constexpr const char* kFormatVersionAttribute = "format_version";
 // opt_status; a format-1 store reads as described at kTargetStiffnessV1 and
 // at ColumnSpec::optional. Format 3: every dataset chunked with a Fletcher32
 // checksum, trajectories compressed (shuffle + deflate), the study's texts
-// one-element datasets (scalars before). Readers tell the layouts apart by
-// each dataset's shape and storage, not by the number.
-inline constexpr long long kFormatVersion = 3;
+// one-element datasets (scalars before). Format 4: the tasks' result columns
+// and the coordinate excursions are allocated chunk by chunk as commits write
+// them (unwritten chunks read as the fill value), and the tasks' plan texts
+// are as wide as their longest value. Readers tell the layouts apart by each
+// dataset's shape and storage, and by the number only where storage alone
+// cannot tell (whether a dataset may be partly unallocated).
+inline constexpr long long kFormatVersion = 4;
 inline constexpr long long kOldestFormatVersion = 1;
 inline constexpr const char* kToolVersionAttribute = "tool_version";
 inline constexpr const char* kCreatedAttribute = "created_utc";

@@ -40,9 +40,13 @@ Store Store::create(const std::string& path, const StudyDefinition& study, const
     std::error_code unreadable;
     if (std::filesystem::exists(path, unreadable) || unreadable)
       throw InputError({path, 0, {}}, "already exists; give a new file name (or use `stancesweep resume` to continue it)");
-    StoreContents contents = contents_for(study, path);
-    WriteLock lock = build_beside(path, Replace::No, estimated_file_bytes(contents),
-                                  [&](StoreFile& file) { write_structure(file, contents, utc_now(), progress); });
+    // The contents built for writing are freed before the store is read back,
+    // so a large plan's tables are not held twice.
+    WriteLock lock = [&] {
+      StoreContents contents = contents_for(study, path);
+      return build_beside(path, Replace::No, estimated_file_bytes(contents),
+                          [&](StoreFile& file) { write_structure(file, contents, utc_now(), progress); });
+    }();
     return open_writable(path, std::move(lock));
   });
 }

@@ -3,6 +3,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "results/h5/io.h"
 #include "results/store_impl.h"
 
 namespace stancesweep::results {
@@ -162,8 +163,41 @@ std::vector<double> tendon_forces_or_unknown(const StoreContents& c, const Level
   return r.tendon_forces_N.empty() ? std::vector<double>(c.muscle_names.size(), kNotANumber) : r.tendon_forces_N;
 }
 
-void set_matrix_row(std::vector<double>& matrix, std::size_t row, const std::vector<double>& values) {
+// `rows`: the matrix's rows, for one kept empty while every value is NaN (the excursions).
+void set_matrix_row(std::vector<double>& matrix, std::size_t row, const std::vector<double>& values, std::size_t rows = 0) {
+  if (matrix.empty()) matrix.assign(rows * values.size(), kNotANumber);
   std::copy(values.begin(), values.end(), matrix.begin() + static_cast<std::ptrdiff_t>(row * values.size()));
+}
+
+// From format 4 the tasks' result columns and the excursions are allocated a
+// chunk at a time by the commits that first write them (store_create.cpp), so
+// a commit reserves, besides its trajectories, room for every chunk its rows
+// touch: a full disk then fails the commit before anything is written. Each
+// chunk fits a page and is placed on a page boundary; a second page covers the
+// chunk index's growth. Chunks already allocated make this an overestimate,
+// which the file trims at its next flush.
+std::uint64_t result_chunk_reserve_bytes(StoreFile& file, const StoreContents& c, const std::vector<std::size_t>& rows) {
+  if (c.metadata.format_version < 4 || rows.empty()) return 0;
+  std::vector<std::string> datasets;
+  for (const std::string& name : layout::column_names(layout::tasks(), layout::ColumnRole::Result)) {
+    std::string path = fmt::format("{}/{}", layout::tasks().name, name);
+    if (h5::has_object(file.root(), path)) datasets.push_back(std::move(path));
+  }
+  if (c.has_excursions)
+    for (const char* name : {layout::kExcursion, layout::kExcursionTime}) datasets.push_back(fmt::format("{}/{}", layout::kExcursionsGroup, name));
+  constexpr std::uint64_t kAllocatorSlack = 1 << 20;
+  std::uint64_t chunks = 0;
+  for (const std::string& path : datasets) {
+    h5::StorageInfo storage = h5::storage_info(file.dataset(path));
+    hsize_t rows_per_chunk = storage.chunk.empty() ? 1 : std::max<hsize_t>(storage.chunk[0], 1);
+    std::size_t last = static_cast<std::size_t>(-1);
+    for (std::size_t row : rows) {  // sorted
+      std::size_t chunk = row / rows_per_chunk;
+      if (chunk != last) ++chunks;
+      last = chunk;
+    }
+  }
+  return chunks * 2 * h5::kPageBytes + kAllocatorSlack;
 }
 
 }  // namespace
@@ -187,7 +221,7 @@ void Store::commit_tasks(std::span<const TaskResult> batch) {
   layout::fit_strings(layout::tasks(), results);
   std::vector<std::size_t> rows = rows_of(staged);
   with_store_errors(path(), [&] {
-    impl.file.reserve(trajectory_reserve_bytes(c, staged.size()));
+    impl.file.reserve(trajectory_reserve_bytes(c, staged.size()) + result_chunk_reserve_bytes(impl.file, c, rows));
     impl.commit_in_progress = true;
     set_summary_changing(impl.file, c);
     commit_rows(impl.file, c, layout::tasks(), c.tasks, rows, results, ok, [&] {
@@ -196,8 +230,8 @@ void Store::commit_tasks(std::span<const TaskResult> batch) {
     });
     if (c.has_excursions)
       for (const Staged& s : staged) {
-        set_matrix_row(c.excursions, s.row, per_coordinate_or_unknown(c, batch[s.index].coordinate_excursion));
-        set_matrix_row(c.excursion_times, s.row, per_coordinate_or_unknown(c, batch[s.index].coordinate_excursion_time_s));
+        set_matrix_row(c.excursions, s.row, per_coordinate_or_unknown(c, batch[s.index].coordinate_excursion), c.tasks.rows());
+        set_matrix_row(c.excursion_times, s.row, per_coordinate_or_unknown(c, batch[s.index].coordinate_excursion_time_s), c.tasks.rows());
       }
     write_overall_rows(impl.file, c, refresh_overall(c, configs_of(c, rows)));
     impl.file.sync();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -35,6 +36,7 @@ namespace {
 template <typename Key>
 std::unordered_map<Key, std::size_t> unique_index(const std::vector<Key>& keys, const std::string& path, std::string_view what) {
   std::unordered_map<Key, std::size_t> index;
+  index.reserve(keys.size());
   for (std::size_t row = 0; row < keys.size(); ++row)
     if (!index.emplace(keys[row], row).second) throw InputError({path, 0, {}}, fmt::format("{} {} appears twice", what, keys[row]));
   return index;
@@ -50,8 +52,10 @@ std::size_t row_of(const std::unordered_map<std::string, std::size_t>& index, co
 // The overall stability integrates over a grid, so a configuration may hold
 // each displacement once.
 void require_distinct_displacements(const StoreContents& c, std::size_t config, const std::string& path) {
+  const std::vector<double>& displacements = c.tasks.doubles("displacement");
   std::vector<double> grid;
-  for (std::size_t row : c.task_rows_of_config[config]) grid.push_back(c.tasks.doubles("displacement")[row]);
+  grid.reserve(c.task_rows_of_config[config].size());
+  for (std::size_t row : c.task_rows_of_config[config]) grid.push_back(displacements[row]);
   std::sort(grid.begin(), grid.end());
   if (std::adjacent_find(grid.begin(), grid.end()) != grid.end())
     throw InputError({path, 0, {}}, fmt::format("configuration {} has two tasks with the same displacement",
@@ -67,8 +71,14 @@ void StoreContents::index_rows(const std::string& path) {
   for (const std::string& level : configs.strings("level_id")) row_of(level_rows, level, path, "level");
   task_rows_of_config.assign(configs.rows(), {});
   const auto& task_configs = tasks.strings("config_id");
-  for (std::size_t row = 0; row < task_configs.size(); ++row)
-    task_rows_of_config[row_of(config_rows, task_configs[row], path, "configuration")].push_back(row);
+  // A configuration's tasks are usually consecutive rows: the last lookup is reused.
+  const std::string* last_config = nullptr;
+  std::size_t config_row = 0;
+  for (std::size_t row = 0; row < task_configs.size(); ++row) {
+    if (!last_config || task_configs[row] != *last_config) config_row = row_of(config_rows, task_configs[row], path, "configuration");
+    last_config = &task_configs[row];
+    task_rows_of_config[config_row].push_back(row);
+  }
   for (std::size_t config = 0; config < task_rows_of_config.size(); ++config) require_distinct_displacements(*this, config, path);
 }
 
@@ -185,18 +195,34 @@ void fill_swept_columns(StoreContents& c, const StudyDefinition& study, const st
   }
 }
 
+// Columns looked up once, and a configuration's tasks usually consecutive: a
+// plan of millions of tasks is filled in a fraction of a second.
 void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::string& path) {
+  auto& task_ids = c.tasks.ints("task_id");
+  auto& displacements = c.tasks.doubles("displacement");
+  auto& refined = c.tasks.ints("refined");
+  auto& stiffness = c.tasks.doubles(layout::kTargetStiffness);
+  constexpr std::array<std::string_view, 4> kCopied{"config_id", "muscle_model", "level_id", layout::kTargetJoint};
+  std::array<std::vector<std::string>*, kCopied.size()> to{};
+  std::array<const std::vector<std::string>*, kCopied.size()> from{};
+  for (std::size_t k = 0; k < kCopied.size(); ++k) {
+    to[k] = &c.tasks.strings(kCopied[k]);
+    from[k] = &c.configs.strings(kCopied[k]);
+  }
+  const auto& config_stiffness = c.configs.doubles(layout::kTargetStiffness);
+  const std::string* last_config = nullptr;
+  std::size_t config = 0;
   for (std::size_t r = 0; r < study.tasks.size(); ++r) {
     const TaskDefinition& task = study.tasks[r];
     if (!std::isfinite(task.displacement_m))
       throw InputError({path, 0, "tasks.displacement"}, fmt::format("task {}: the displacement must be finite", task.task_id));
-    std::size_t config = row_of(c.config_rows, task.config_id, path, "configuration");
-    c.tasks.ints("task_id")[r] = task.task_id;
-    c.tasks.doubles("displacement")[r] = task.displacement_m;
-    c.tasks.ints("refined")[r] = task.refined;
-    for (std::string_view column : {"config_id", "muscle_model", "level_id", layout::kTargetJoint})
-      c.tasks.strings(column)[r] = c.configs.strings(column)[config];
-    c.tasks.doubles(layout::kTargetStiffness)[r] = c.configs.doubles(layout::kTargetStiffness)[config];
+    if (!last_config || task.config_id != *last_config) config = row_of(c.config_rows, task.config_id, path, "configuration");
+    last_config = &task.config_id;
+    task_ids[r] = task.task_id;
+    displacements[r] = task.displacement_m;
+    refined[r] = task.refined;
+    for (std::size_t k = 0; k < kCopied.size(); ++k) (*to[k])[r] = (*from[k])[config];
+    stiffness[r] = config_stiffness[config];
   }
 }
 
@@ -224,9 +250,7 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
   c.activations.assign(study.levels.size() * study.muscle_names.size(), kNotANumber);
   c.tendon_forces = c.activations;
   c.has_excursions = true;
-  c.coordinate_names = study.coordinate_names;
-  c.excursions.assign(study.tasks.size() * study.coordinate_names.size(), kNotANumber);
-  c.excursion_times = c.excursions;
+  c.coordinate_names = study.coordinate_names;  // excursions stay empty: every value NaN
   c.has_level_diagnostics = true;
   for (const layout::LevelDiagnosticMatrix& m : layout::level_diagnostic_matrices())
     c.level_diagnostics.emplace_back(study.levels.size() * c.diagnostic_columns(m), kNotANumber);
@@ -280,6 +304,7 @@ CommitState commit_state(const Table& t, std::size_t row) {
 }
 
 std::vector<double> matrix_row(const std::vector<double>& matrix, std::size_t row, std::size_t columns) {
+  if (matrix.empty()) return std::vector<double>(columns, kNotANumber);  // no row holds values yet
   auto start = matrix.begin() + static_cast<std::ptrdiff_t>(row * columns);
   return {start, start + static_cast<std::ptrdiff_t>(columns)};
 }

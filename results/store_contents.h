@@ -24,7 +24,9 @@ struct StoreContents {
   std::vector<double> activations;    // levels x muscles, row-major
   std::vector<double> tendon_forces;  // levels x muscles, row-major
   // /coordinate_excursions, tasks x coordinates, row-major; a store written
-  // before it existed has none (has_excursions false, both empty).
+  // before it existed has none (has_excursions false, both empty). Empty also
+  // while no task has values (a new store, or one whose datasets hold no
+  // chunk yet): every value NaN, and a large plan holds no memory for them.
   bool has_excursions = false;
   std::vector<std::string> coordinate_names;
   std::vector<double> excursions, excursion_times;

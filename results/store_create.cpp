@@ -48,9 +48,11 @@ std::size_t longest(const std::vector<std::string>& names) {
   return width;
 }
 
-// A column's dataset, space reserved; write_table writes every row of it.
-h5::Handle create_column(hid_t group, const layout::ColumnSpec& spec, std::size_t rows) {
-  h5::Handle type = file_type(spec.kind, spec.string_bytes);
+// A column's dataset, each chunk allocated when first written; its fill value
+// is what a reader sees in a chunk never written. `string_bytes` is the width
+// on disk of a String column.
+h5::Handle create_column(hid_t group, const layout::ColumnSpec& spec, std::size_t rows, std::size_t string_bytes) {
+  h5::Handle type = file_type(spec.kind, string_bytes);
   std::vector<char> fill(std::max<std::size_t>(bytes_per_value(spec), 8), '\0');
   if (spec.kind == ColumnKind::Float64) {
     double nan = kNotANumber;
@@ -58,6 +60,30 @@ h5::Handle create_column(hid_t group, const layout::ColumnSpec& spec, std::size_
   }
   if (!spec.string_fill.empty()) std::memcpy(fill.data(), spec.string_fill.data(), spec.string_fill.size());
   return h5::create_unfilled_dataset(group, std::string(spec.name), type.get(), {rows}, fill.data());
+}
+
+h5::Handle create_column(hid_t group, const layout::ColumnSpec& spec, std::size_t rows) {
+  return create_column(group, spec, rows, spec.string_bytes);
+}
+
+// The tasks table's plan texts (configuration, level, muscle model, joint)
+// repeat one value per configuration over millions of rows, so on disk each is
+// as wide as its longest value, within the layout's width (the limit, checked
+// when the plan is stored); readers take a text column's width from the file.
+std::size_t task_text_bytes(const layout::ColumnSpec& spec, const Column& column) {
+  if (spec.kind != ColumnKind::String || spec.role != layout::ColumnRole::Plan) return spec.string_bytes;
+  std::size_t width = 1;
+  for (const std::string& value : std::get<std::vector<std::string>>(column.values)) width = std::max(width, value.size());
+  return std::min(width, spec.string_bytes);
+}
+
+// In a new store every row is pending, so the tasks table's result columns
+// hold only their fill: they are not written at all, and each chunk is
+// allocated by the first commit that writes one of its rows (a reader sees
+// the fill value in a chunk never written). Writing them took most of a large
+// store's creation. An extension writes its carried rows after the structure.
+bool written_at_creation(const layout::TableSpec& spec, const layout::ColumnSpec& column) {
+  return &spec != &layout::tasks() || column.role != layout::ColumnRole::Result;
 }
 
 void write_column_range(hid_t dataset, const Column& column, std::size_t first, std::size_t count) {
@@ -89,13 +115,21 @@ void create_name_list(hid_t group, const std::string& name, const std::vector<st
 void write_table(StoreFile& file, const layout::TableSpec& spec, const Table& table, const CreationProgress& progress) {
   h5::Handle group = h5::create_group(file.root(), std::string(spec.name));
   std::vector<h5::Handle> datasets;
-  for (const layout::ColumnSpec& c : spec.columns) datasets.push_back(create_column(group.get(), c, table.rows()));
+  std::vector<const Column*> columns;
+  const bool is_tasks = &spec == &layout::tasks();
+  for (const layout::ColumnSpec& c : spec.columns) {
+    const Column& column = table.column(c.name);
+    std::size_t width = is_tasks ? task_text_bytes(c, column) : c.string_bytes;
+    h5::Handle dataset = create_column(group.get(), c, table.rows(), width);
+    if (!written_at_creation(spec, c)) continue;
+    datasets.push_back(std::move(dataset));
+    columns.push_back(&column);
+  }
   const std::size_t rows = table.rows();
   if (progress) progress(0, rows);
   for (std::size_t first = 0; first < rows; first += kCreationBlockRows) {
     std::size_t count = std::min(kCreationBlockRows, rows - first);
-    for (std::size_t c = 0; c < spec.columns.size(); ++c)
-      write_column_range(datasets[c].get(), table.column(spec.columns[c].name), first, count);
+    for (std::size_t c = 0; c < datasets.size(); ++c) write_column_range(datasets[c].get(), *columns[c], first, count);
     if (progress) progress(first + count, rows);
   }
 }
@@ -151,7 +185,10 @@ void write_excursions(StoreFile& file, const StoreContents& c) {
   create_name_list(group.get(), layout::kCoordinateNames, c.coordinate_names);
   double nan = kNotANumber;
   h5::Dims shape{c.tasks.rows(), c.coordinate_names.size()};
-  for (const char* name : {layout::kExcursion, layout::kExcursionTime}) h5::create_dataset(group.get(), name, H5T_IEEE_F64LE, shape, &nan);
+  // Result data, like the tasks' result columns: not written here, each chunk
+  // allocated by the first commit (or extension) that writes one of its rows.
+  for (const char* name : {layout::kExcursion, layout::kExcursionTime})
+    h5::create_unfilled_dataset(group.get(), name, H5T_IEEE_F64LE, shape, &nan);
 }
 
 void write_level_diagnostics(StoreFile& file, const StoreContents& c) {
@@ -218,7 +255,7 @@ std::uint64_t estimated_file_bytes(const StoreContents& c) {
     for (const layout::ColumnSpec& column : spec->columns) bytes += rows * bytes_per_value(column);
   }
   bytes += c.swept_keys.size() * c.configs.rows() * layout::kSweptValueBytes;
-  bytes += 2 * 8 * c.activations.size() + 2 * 8 * c.excursions.size();
+  bytes += 2 * 8 * c.activations.size() + 2 * 8 * c.tasks.rows() * c.coordinate_names.size();  // excursions as they will be
   for (const std::vector<double>& m : c.level_diagnostics) bytes += 8 * m.size();
   return bytes + trajectory_bytes(c);
 }

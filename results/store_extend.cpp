@@ -78,7 +78,11 @@ void carry_rows(const layout::TableSpec& spec, const Table& from, Table& to, con
   to.assign_rows(after, from.select(before, carried_columns(spec)));
 }
 
-void carry_matrix(const std::vector<double>& from, std::vector<double>& to, std::size_t columns, const std::vector<RowPair>& pairs) {
+// An empty matrix holds NaN everywhere (the excursions before any task has values).
+void carry_matrix(const std::vector<double>& from, std::vector<double>& to, std::size_t columns, std::size_t to_rows,
+                  const std::vector<RowPair>& pairs) {
+  if (from.empty()) return;
+  if (to.empty()) to.assign(to_rows * columns, kNotANumber);
   for (const RowPair& p : pairs)
     std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(p.before * columns), columns,
                 to.begin() + static_cast<std::ptrdiff_t>(p.after * columns));
@@ -137,16 +141,16 @@ Store Store::extend(const std::string& path, const StudyDefinition& extended) {
     std::vector<RowPair> tasks = committed_tasks(before, after, path);
     carry_rows(layout::levels(), before.levels, after.levels, levels);
     carry_rows(layout::tasks(), before.tasks, after.tasks, tasks);
-    carry_matrix(before.activations, after.activations, after.muscle_names.size(), levels);
-    carry_matrix(before.tendon_forces, after.tendon_forces, after.muscle_names.size(), levels);
+    carry_matrix(before.activations, after.activations, after.muscle_names.size(), after.levels.rows(), levels);
+    carry_matrix(before.tendon_forces, after.tendon_forces, after.muscle_names.size(), after.levels.rows(), levels);
     if (before.has_level_diagnostics) {
       std::span<const layout::LevelDiagnosticMatrix> matrices = layout::level_diagnostic_matrices();
       for (std::size_t k = 0; k < matrices.size(); ++k)
-        carry_matrix(before.level_diagnostics[k], after.level_diagnostics[k], after.diagnostic_columns(matrices[k]), levels);
+        carry_matrix(before.level_diagnostics[k], after.level_diagnostics[k], after.diagnostic_columns(matrices[k]), after.levels.rows(), levels);
     }
     if (before.has_excursions) {
-      carry_matrix(before.excursions, after.excursions, after.coordinate_names.size(), tasks);
-      carry_matrix(before.excursion_times, after.excursion_times, after.coordinate_names.size(), tasks);
+      carry_matrix(before.excursions, after.excursions, after.coordinate_names.size(), after.tasks.rows(), tasks);
+      carry_matrix(before.excursion_times, after.excursion_times, after.coordinate_names.size(), after.tasks.rows(), tasks);
     }
     refresh_overall(after, all_rows(after.configs.rows()));
     WriteLock lock = build_beside(path, Replace::Yes, estimated_file_bytes(after), [&](StoreFile& file) {

@@ -63,16 +63,17 @@ h5::Handle open_hdf5(const std::string& path, unsigned flags) {
 StoreFile::StoreFile(std::string path, WriteLock lock, h5::Handle file)
     : path_(std::move(path)), lock_(std::move(lock)), file_(std::move(file)) {}
 
-StoreFile StoreFile::open_read_only(const std::string& path) { return {path, WriteLock(), open_hdf5(path, H5F_ACC_RDONLY)}; }
-
 namespace {
 
-// A commit writes compressed trajectory chunks past the end of the file, then
-// HDF5 writes their chunk index and last the superblock, which records where
-// the file ends. A writer killed between the two leaves an index pointing past
-// that recorded end (at rows still pending, whose data is on disk). Moving the
-// recorded end to the file's real size keeps new chunks from being allocated
-// over them; a file that ends where it says is left byte for byte unchanged.
+// A commit writes new chunks (compressed trajectories; from format 4 also the
+// first chunks of the tasks' result columns and excursions) past the end of
+// the file, then HDF5 writes their chunk index and last the superblock, which
+// records where the file ends. A writer killed between the two leaves an index
+// pointing past that recorded end (at rows still pending, whose data is on
+// disk). Moving the recorded end to the file's real size keeps a writer from
+// allocating new chunks over them, and lets a reader read those rows (it
+// reads whole columns); a file that ends where it says is left byte for byte
+// unchanged. A read-only open moves it in memory only: the file is not written.
 void adopt_unrecorded_tail(hid_t file, const std::string& path) {
   struct stat info {};
   haddr_t recorded_end = 0;
@@ -82,6 +83,12 @@ void adopt_unrecorded_tail(hid_t file, const std::string& path) {
 }
 
 }  // namespace
+
+StoreFile StoreFile::open_read_only(const std::string& path) {
+  h5::Handle file = open_hdf5(path, H5F_ACC_RDONLY);
+  adopt_unrecorded_tail(file.get(), path);
+  return {path, WriteLock(), std::move(file)};
+}
 
 StoreFile StoreFile::open_writable(const std::string& path, WriteLock lock) {
   h5::Handle file = open_hdf5(path, H5F_ACC_RDWR);
@@ -151,7 +158,7 @@ void StoreFile::reserve(std::uint64_t bytes) {
   if (error == 0) return;
   // Should this fail, the partial reservation lies past HDF5's end, which HDF5 trims on closing.
   [[maybe_unused]] int trimmed = ::ftruncate(lock_.fd(), static_cast<off_t>(have));
-  throw InputError({path_, 0, {}}, fmt::format("cannot commit: {} while reserving {:.1f} MB for the batch's trajectories "
+  throw InputError({path_, 0, {}}, fmt::format("cannot commit: {} while reserving {:.1f} MB for the batch's results "
                                                "(nothing of the batch was written)",
                                                std::strerror(error), static_cast<double>(bytes) / 1e6));
 }

@@ -58,10 +58,20 @@ H5T_class_t type_class_of(ColumnKind kind) {
   return H5T_NO_CLASS;
 }
 
+// Whether a dataset's chunks may be partly unallocated: from format 4 the
+// tasks' result columns and the coordinate excursions are allocated chunk by
+// chunk as commits write them (store_create.cpp), so they hold at most the
+// bytes of their shape. Everything else, and every dataset of older formats,
+// is written in full.
+enum class Allocation { Full, ByCommits };
+
 // Opens `name` and checks its shape, its type class and that its stored bytes
 // match its shape (so a damaged header cannot make us allocate wildly; a
-// compressed dataset's bytes are only known to lie within the file).
-hid_t checked_dataset(StoreFile& file, const std::string& name, const h5::Dims& shape, H5T_class_t type_class) {
+// compressed dataset's bytes, or those of a dataset allocated by commits, are
+// only known to lie within its shape and the file). The row count is checked
+// on the row key, which is written in full.
+hid_t checked_dataset(StoreFile& file, const std::string& name, const h5::Dims& shape, H5T_class_t type_class,
+                      Allocation allocation = Allocation::Full) {
   std::string object = "/" + name;
   if (!h5::has_object(file.root(), name)) reject(file.path(), object, "missing dataset");
   hid_t dataset = file.dataset(name);
@@ -74,13 +84,14 @@ hid_t checked_dataset(StoreFile& file, const std::string& name, const h5::Dims& 
   h5::StorageInfo storage = h5::storage_info(dataset);
   hsize_t expected = h5::expected_storage_bytes(dataset, storage);
   hsize_t stored = h5::dataset_storage_bytes(dataset);
-  if ((!storage.compressed && stored != expected) || stored > file_bytes)
+  bool exact = !storage.compressed && allocation == Allocation::Full;
+  if ((exact && stored != expected) || (allocation == Allocation::ByCommits && stored > expected) || stored > file_bytes)
     reject(file.path(), object, fmt::format("holds {} bytes where its shape needs {}: the file is damaged", stored, expected));
   return dataset;
 }
 
-void read_column(StoreFile& file, const std::string& name, Column& column) {
-  hid_t dataset = checked_dataset(file, name, {column.size()}, type_class_of(column.kind));
+void read_column(StoreFile& file, const std::string& name, Column& column, Allocation allocation = Allocation::Full) {
+  hid_t dataset = checked_dataset(file, name, {column.size()}, type_class_of(column.kind), allocation);
   if (auto* v = std::get_if<std::vector<double>>(&column.values)) {
     h5::read_whole(dataset, H5T_NATIVE_DOUBLE, v->data());
   } else if (auto* v = std::get_if<std::vector<std::int64_t>>(&column.values)) {
@@ -112,14 +123,21 @@ std::size_t row_count(StoreFile& file, const layout::TableSpec& spec) {
   return rows;
 }
 
-Table read_table(StoreFile& file, const layout::TableSpec& spec, std::size_t rows) {
+Allocation allocation_by_commits(long long format_version) {
+  return format_version >= 4 ? Allocation::ByCommits : Allocation::Full;
+}
+
+Table read_table(StoreFile& file, const layout::TableSpec& spec, std::size_t rows, long long format_version) {
   Table table = layout::make_table(spec, rows);
   for (const std::string& name : table.column_names()) {
+    const layout::ColumnSpec& column = layout::column_spec(spec, name);
+    bool by_commits = &spec == &layout::tasks() && column.role == layout::ColumnRole::Result;
+    Allocation allocation = by_commits ? allocation_by_commits(format_version) : Allocation::Full;
     std::string path = fmt::format("{}/{}", spec.name, name);
     if (name == layout::kTargetStiffness && !h5::has_object(file.root(), path))
       path = fmt::format("{}/{}", spec.name, layout::kTargetStiffnessV1);  // a format-1 store
-    if (layout::column_spec(spec, name).optional && !h5::has_object(file.root(), path)) continue;  // keeps its fill
-    read_column(file, path, table.column(name));
+    if (column.optional && !h5::has_object(file.root(), path)) continue;  // keeps its fill
+    read_column(file, path, table.column(name), allocation);
   }
   return table;
 }
@@ -155,12 +173,13 @@ void read_swept_columns(StoreFile& file, StoreContents& c) {
 }
 
 void read_tables(StoreFile& file, StoreContents& c) {
+  const long long version = c.metadata.format_version;
   std::size_t configs = row_count(file, layout::configs());
-  c.configs = read_table(file, layout::configs(), configs);
+  c.configs = read_table(file, layout::configs(), configs, version);
   read_swept_columns(file, c);
-  c.levels = read_table(file, layout::levels(), row_count(file, layout::levels()));
-  c.tasks = read_table(file, layout::tasks(), row_count(file, layout::tasks()));
-  c.overall = read_table(file, layout::overall(), configs);
+  c.levels = read_table(file, layout::levels(), row_count(file, layout::levels()), version);
+  c.tasks = read_table(file, layout::tasks(), row_count(file, layout::tasks()), version);
+  c.overall = read_table(file, layout::overall(), configs, version);
   for (const layout::ColumnSpec& column : layout::overall().columns)
     if (column.optional && !h5::has_object(file.root(), fmt::format("{}/{}", layout::overall().name, column.name)))
       c.absent_overall_columns.emplace_back(column.name);
@@ -207,8 +226,14 @@ void read_study(StoreFile& file, StoreContents& c) {
   }
 }
 
-void read_matrix(StoreFile& file, const std::string& name, std::size_t rows, std::size_t columns, std::vector<double>& out) {
-  hid_t dataset = checked_dataset(file, name, {rows, columns}, H5T_FLOAT);
+void read_matrix(StoreFile& file, const std::string& name, std::size_t rows, std::size_t columns, std::vector<double>& out,
+                 Allocation allocation = Allocation::Full) {
+  hid_t dataset = checked_dataset(file, name, {rows, columns}, H5T_FLOAT, allocation);
+  // Not a chunk written yet: every value is the fill (NaN), which an empty matrix means (StoreContents).
+  if (allocation == Allocation::ByCommits && h5::dataset_storage_bytes(dataset) == 0) {
+    out.clear();
+    return;
+  }
   out.assign(rows * columns, kNotANumber);
   h5::read_whole(dataset, H5T_NATIVE_DOUBLE, out.data());
 }
@@ -229,8 +254,9 @@ void read_excursions(StoreFile& file, StoreContents& c) {
   c.has_excursions = h5::has_object(file.root(), group);
   if (!c.has_excursions) return;
   c.coordinate_names = read_name_list(file, group + "/" + layout::kCoordinateNames);
-  read_matrix(file, group + "/" + layout::kExcursion, c.tasks.rows(), c.coordinate_names.size(), c.excursions);
-  read_matrix(file, group + "/" + layout::kExcursionTime, c.tasks.rows(), c.coordinate_names.size(), c.excursion_times);
+  Allocation allocation = allocation_by_commits(c.metadata.format_version);
+  read_matrix(file, group + "/" + layout::kExcursion, c.tasks.rows(), c.coordinate_names.size(), c.excursions, allocation);
+  read_matrix(file, group + "/" + layout::kExcursionTime, c.tasks.rows(), c.coordinate_names.size(), c.excursion_times, allocation);
 }
 
 // Absent from stores written before it: their levels read as having no diagnostics.

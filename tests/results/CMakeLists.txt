@@ -2,7 +2,7 @@
 add_library(ss_results_test_fixture STATIC store_fixture.cpp)
 target_link_libraries(ss_results_test_fixture PUBLIC ss_results stancesweep_flags PRIVATE fmt::fmt)
 
-ss_add_test(test_results_store_roundtrip SOURCES store_roundtrip_test.cpp LIBS ss_results_test_fixture)
+ss_add_test(test_results_store_roundtrip SOURCES store_roundtrip_test.cpp LIBS ss_results_test_fixture stancesweep_hdf5)
 ss_add_test(test_results_store_extend SOURCES store_extend_test.cpp LIBS ss_results_test_fixture)
 ss_add_test(test_results_store_durability SOURCES store_durability_test.cpp LIBS ss_results_test_fixture stancesweep_hdf5)
 ss_add_test(test_results_store_validation SOURCES store_validation_test.cpp LIBS ss_results_test_fixture stancesweep_hdf5)

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <map>
@@ -19,6 +20,7 @@
 #include <thread>
 
 #include "core/common/input_error.h"
+#include "results/layout.h"
 #include "results/store.h"
 #include "results/write_lock.h"
 #include "tests/results/store_fixture.h"
@@ -102,6 +104,27 @@ std::string metadata_bytes(std::string file, const Extents& extents) {
   return file;
 }
 
+// From format 4 a new store's task result columns and excursions hold no
+// chunk: the first commit to write a row of a chunk allocates it.
+bool allocated_by_commits(const std::string& dataset) {
+  if (dataset.rfind("coordinate_excursions/excursion", 0) == 0) return true;
+  if (dataset.rfind("tasks/", 0) != 0) return false;
+  std::vector<std::string> results = layout::column_names(layout::tasks(), layout::ColumnRole::Result);
+  return std::find(results.begin(), results.end(), dataset.substr(6)) != results.end();
+}
+
+// Every extent of `before` is in `after` unchanged; what `after` adds is a
+// chunk of a dataset allocated by commits.
+void expect_only_new_result_chunks(const Extents& before, const Extents& after) {
+  for (const Extent& e : before)
+    EXPECT_NE(std::find(after.begin(), after.end(), e), after.end()) << "the first commit moved a chunk of " << e.dataset;
+  for (const Extent& e : after) {
+    if (std::find(before.begin(), before.end(), e) == before.end()) {
+      EXPECT_TRUE(allocated_by_commits(e.dataset)) << "the first commit allocated a chunk of " << e.dataset;
+    }
+  }
+}
+
 void commit_everything_and_one_task_again(const std::string& path, const StudyDefinition& study) {
   Store store = Store::open(path, Store::Access::ReadWrite);
   store.commit_levels(test::results_for_levels(study));
@@ -111,7 +134,9 @@ void commit_everything_and_one_task_again(const std::string& path, const StudyDe
 }
 
 // Without trajectories every dataset is uncompressed: its checksummed chunks
-// keep their size, so a commit overwrites them in place and nothing else.
+// keep their size, so once a chunk exists a commit overwrites it in place and
+// nothing else. The first commit to a task result chunk allocates it (a new
+// chunk, and the chunk index that finds it) and moves nothing.
 TEST(StoreDurability, CommitsChangeOnlyRawData) {
   test::StudyShape shape;
   shape.keep_trajectories = false;
@@ -119,19 +144,25 @@ TEST(StoreDurability, CommitsChangeOnlyRawData) {
   std::string path = test::temp_dir("raw-data-only") + "/study.h5";
   Store::create(path, study).close();
   std::string created = test::read_text(path);
-  Extents extents = raw_data_extents(path);
-  ASSERT_GT(extents.size(), 50u);
+  Extents at_creation = raw_data_extents(path);
+  ASSERT_GT(at_creation.size(), 30u);
+  for (const Extent& e : at_creation) EXPECT_FALSE(allocated_by_commits(e.dataset)) << e.dataset << " was written at creation";
   {
     Store store = Store::open(path, Store::Access::ReadWrite);
     store.close();
   }
   EXPECT_EQ(test::read_text(path), created) << "opening for writing and closing changed the file";
   commit_everything_and_one_task_again(path, study);
+  std::string first = test::read_text(path);
+  Extents extents = raw_data_extents(path);
+  expect_only_new_result_chunks(at_creation, extents);
+  ASSERT_GT(extents.size(), at_creation.size()) << "the result chunks were not written";
+  commit_everything_and_one_task_again(path, study);
   std::string committed = test::read_text(path);
-  ASSERT_EQ(committed.size(), created.size()) << "a commit changed the file's size";
-  EXPECT_NE(committed, created);
+  ASSERT_EQ(committed.size(), first.size()) << "a commit changed the file's size";
+  EXPECT_NE(committed, first);
   EXPECT_TRUE(raw_data_extents(path) == extents) << "a commit moved a chunk";
-  EXPECT_TRUE(metadata_bytes(committed, extents) == metadata_bytes(created, extents)) << "a commit changed HDF5 metadata";
+  EXPECT_TRUE(metadata_bytes(committed, extents) == metadata_bytes(first, extents)) << "a commit changed HDF5 metadata";
 }
 
 // Compressed trajectory chunks change size, so a commit writes them anew;
@@ -148,9 +179,13 @@ TEST(StoreDurability, CommitsMoveOnlyTrajectoryChunks) {
   }
   EXPECT_EQ(test::read_text(path), created) << "opening for writing and closing changed the file";
   commit_everything_and_one_task_again(path, study);
+  Extents first = raw_data_extents(path);
+  Extents first_uncompressed = uncompressed(first);
+  expect_only_new_result_chunks(uncompressed(before), first_uncompressed);
+  commit_everything_and_one_task_again(path, study);
   Extents after = raw_data_extents(path);
-  EXPECT_TRUE(uncompressed(after) == uncompressed(before)) << "a commit moved an uncompressed chunk";
-  EXPECT_FALSE(after == before) << "the trajectories were not written";
+  EXPECT_FALSE(first == before) << "the trajectories were not written";
+  EXPECT_TRUE(uncompressed(after) == first_uncompressed) << "a commit moved an uncompressed chunk";
 }
 
 TEST(StoreDurability, ASecondWriterInTheSameProcessIsRefused) {

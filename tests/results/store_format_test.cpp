@@ -2,7 +2,8 @@
 // made by the dry physics from tests/data/format_vN.toml) keep opening,
 // answering queries with the numbers they were written with, and taking commits.
 // Format 1 predates the units attributes and the renamed target column; format
-// 2 has them but is contiguous and without checksums, its texts scalars.
+// 2 has them but is contiguous and without checksums, its texts scalars; format
+// 3 is checksummed and chunked, every dataset written in full at creation.
 //
 // Made with: STANCESWEEP_DRY_FAIL_DISPLACEMENTS=0.1 stancesweep run format_vN.toml
 // -o format_vN.h5 --threads 1 --dry-physics, in a folder holding a copy of
@@ -44,7 +45,7 @@ TEST_P(StoreOldFormat, OpensWithItsCountsAndProvenance) {
   EXPECT_EQ(study.configs.size(), 4u);
   EXPECT_EQ(study.tasks.size(), 12u);
   EXPECT_EQ(study.provenance.spec_file, "format_v" + std::to_string(GetParam()) + ".toml");
-  EXPECT_NE(study.provenance.spec_text.find("[perturbation]"), std::string::npos);  // a scalar text before format 3
+  EXPECT_NE(study.provenance.spec_text.find("[perturbation]"), std::string::npos);  // a scalar text before format 3, a one-element dataset since
   EXPECT_FALSE(store.metadata().updated_utc.empty());
   EXPECT_EQ(store.level_counts().done, 2u);
   EXPECT_EQ(store.task_counts().done, 8u);
@@ -85,12 +86,14 @@ TEST_P(StoreOldFormat, TrajectoriesReadBack) {
   EXPECT_EQ(t.time_s.front(), -0.25);  // the perturbation starts at -duration
 }
 
-// verify reads every byte of an old store, which has no checksums, and says so.
-TEST_P(StoreOldFormat, VerifyReadsItAndSaysItHasNoChecksums) {
+// verify reads every byte of an old store and says whether it has checksums
+// (formats 1 and 2 have none, format 3 has them on every dataset).
+TEST_P(StoreOldFormat, VerifyReadsItAndSaysWhetherItHasChecksums) {
   VerifyReport r = verify_store(copy_of_store(GetParam(), "verify"));
   EXPECT_TRUE(r.intact) << r.damaged_object << ": " << r.problem;
   EXPECT_GT(r.datasets, 60u);
-  EXPECT_EQ(r.unchecksummed_datasets + 1, r.datasets);  // all but the empty overrides list hold elements
+  if (GetParam() < 3) EXPECT_EQ(r.unchecksummed_datasets + 1, r.datasets);  // all but the empty overrides list hold elements
+  else EXPECT_EQ(r.unchecksummed_datasets, 0u);
   EXPECT_GT(r.bytes, 100'000u);
 }
 
@@ -121,7 +124,7 @@ TEST_P(StoreOldFormat, TakesCommitsInItsOwnLayout) {
   EXPECT_TRUE(verify_store(path).intact);
 }
 
-INSTANTIATE_TEST_SUITE_P(Versions, StoreOldFormat, ::testing::Values(1, 2), [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(Versions, StoreOldFormat, ::testing::Values(1, 2, 3), [](const auto& info) {
   return "Format" + std::to_string(info.param);
 });
 

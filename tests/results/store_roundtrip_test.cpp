@@ -1,5 +1,6 @@
 // Everything committed reads back bit for bit; pending rows read as documented.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "results/overall.h"
 #include "results/layout.h"
 #include "results/store.h"
+#include "results/verify.h"
 #include "tests/results/store_fixture.h"
 #include "tests/support/test_paths.h"
 
@@ -283,6 +285,81 @@ TEST(StoreRoundTrip, PendingRowsReadAsTheirFillValues) {
   EXPECT_TRUE(std::all_of(level.result.activations.begin(), level.result.activations.end(), [](double a) { return std::isnan(a); }));
   for (const OverallRecord& o : store.overall()) EXPECT_TRUE(std::isnan(o.stability.area_m));
   EXPECT_TRUE(store.metadata().updated_utc.empty());
+}
+
+// The storage a dataset of a store holds, and its element width.
+struct Stored {
+  hsize_t bytes = 0;
+  std::size_t element_bytes = 0;
+};
+Stored stored(const std::string& path, const std::string& dataset) {
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t d = H5Dopen2(file, dataset.c_str(), H5P_DEFAULT);
+  hid_t type = H5Dget_type(d);
+  Stored s{H5Dget_storage_size(d), H5Tget_size(type)};
+  H5Tclose(type);
+  H5Dclose(d);
+  H5Fclose(file);
+  return s;
+}
+
+// A new store writes no task result column nor the excursions: every row is
+// pending, and a chunk never written reads as the fill value. A failed task's
+// error, at the full width of the column, is stored and read back whole
+// beside pending rows that still read empty.
+TEST(StoreRoundTrip, UnwrittenResultColumnsReadAsFillAndFailedErrorsReadInFull) {
+  StudyDefinition study = test::make_study();
+  std::string path = fresh_store("unwritten-results");
+  Store::create(path, study).close();
+  for (const std::string& name : layout::column_names(layout::tasks(), layout::ColumnRole::Result))
+    EXPECT_EQ(stored(path, "tasks/" + name).bytes, 0u) << "tasks/" << name << " was written at creation";
+  EXPECT_EQ(stored(path, "coordinate_excursions/excursion").bytes, 0u);
+  EXPECT_GT(stored(path, "tasks/status").bytes, 0u);  // pending, written in place by phase 2
+  {
+    Store store = Store::open(path, Store::Access::ReadOnly);
+    for (const TaskRecord& t : store.tasks()) {
+      EXPECT_TRUE(t.result.error.empty());
+      EXPECT_TRUE(std::isnan(t.result.time_to_fall_s));
+      EXPECT_EQ(t.result.integrator_steps, 0);
+      ASSERT_EQ(t.result.coordinate_excursion.size(), study.coordinate_names.size());
+      EXPECT_TRUE(std::isnan(t.result.coordinate_excursion.front()));
+    }
+  }
+  TaskResult failed = test::result_for(study, study.tasks[1]);
+  failed.ok = false;
+  failed.error = std::string(510, 'y') + "\u00e9";  // exactly the column's 512 bytes, ending in a two-byte character
+  ASSERT_EQ(failed.error.size(), 512u);
+  {
+    Store store = Store::open(path, Store::Access::ReadWrite);
+    store.commit_tasks(std::span(&failed, 1));
+  }
+  EXPECT_GT(stored(path, "tasks/error").bytes, 0u);
+  Store store = Store::open(path, Store::Access::ReadOnly);
+  EXPECT_EQ(store.task(failed.task_id).state.status, RowStatus::Failed);
+  EXPECT_EQ(store.task(failed.task_id).result.error, failed.error);
+  EXPECT_TRUE(same_bits(store.task(failed.task_id).result.stability_index, failed.stability_index));
+  const std::vector<std::string> errors = store.table("tasks").strings("error");
+  for (std::size_t row = 0; row < errors.size(); ++row) {
+    if (study.tasks[row].task_id != failed.task_id) {
+      EXPECT_TRUE(errors[row].empty()) << "row " << row;
+    }
+  }
+  EXPECT_TRUE(verify_store(path).intact);
+}
+
+// The tasks' plan texts are as wide on disk as their longest value.
+TEST(StoreRoundTrip, TaskPlanTextsAreAsWideAsTheirLongestValue) {
+  StudyDefinition study = test::make_study();
+  std::string path = fresh_store("narrow-plan-texts");
+  Store::create(path, study).close();
+  std::size_t longest = 0;
+  for (const ConfigDefinition& c : study.configs) longest = std::max(longest, c.config_id.size());
+  EXPECT_EQ(stored(path, "tasks/config_id").element_bytes, longest);
+  EXPECT_LT(longest, layout::column_spec(layout::tasks(), "config_id").string_bytes);
+  Store store = Store::open(path, Store::Access::ReadOnly);
+  const std::vector<TaskRecord> tasks = store.tasks();
+  ASSERT_EQ(tasks.size(), study.tasks.size());
+  for (std::size_t row = 0; row < tasks.size(); ++row) EXPECT_EQ(tasks[row].definition.config_id, study.tasks[row].config_id);
 }
 
 TEST(StoreRoundTrip, OmittedTendonForcesAreStoredAsNaN) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "results/layout.h"
 #include "results/store.h"
 #include "tests/results/store_fixture.h"
 #include "tests/support/test_paths.h"
@@ -67,7 +68,7 @@ TEST(StoreSummary, ANewStoreAnswersFromItsSummary) {
   EXPECT_EQ(status.levels.pending, study.levels.size());
   EXPECT_TRUE(status.problems.empty());
   EXPECT_EQ(status.provenance.spec_sha256, study.provenance.spec_sha256);
-  EXPECT_EQ(status.metadata.format_version, 3);
+  EXPECT_EQ(status.metadata.format_version, layout::kFormatVersion);
 }
 
 TEST(StoreSummary, CommitsKeepItEqualToTheTables) {

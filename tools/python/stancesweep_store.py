@@ -23,7 +23,10 @@ FORMAT_NAME = "stancesweep-results"
 # 3: chunked, checksummed, trajectories compressed (h5py reads them the same
 # way), the study's texts one-element datasets where earlier versions have
 # scalars (_text_dataset reads both).
-SUPPORTED_FORMAT_VERSIONS = (1, 2, 3)
+# 4: the tasks' result columns and the excursions allocated chunk by chunk by the
+# commits (h5py reads an unwritten chunk as the fill value), the tasks' plan
+# texts as wide as their longest value.
+SUPPORTED_FORMAT_VERSIONS = (1, 2, 3, 4)
 ROW_TABLES = ("configs", "levels", "tasks", "overall")
 MATRIX_TABLES = {"activations": "activation", "tendon_forces": "tendon_force"}
 # Stored as uint8 0/1 (portable to MATLAB and h5dump); read back as bool.
