@@ -110,6 +110,16 @@ std::vector<TaskRecord> Store::tasks() const {
   return records;
 }
 
+std::vector<std::pair<std::int64_t, RowStatus>> Store::task_statuses() const {
+  std::lock_guard lock(impl_->mutex);
+  const StoreContents& c = impl_->contents;
+  const std::vector<std::int64_t>& ids = c.tasks.ints("task_id");
+  std::vector<std::pair<std::int64_t, RowStatus>> statuses;
+  statuses.reserve(ids.size());
+  for (std::size_t row = 0; row < ids.size(); ++row) statuses.emplace_back(ids[row], c.task_status(row));
+  return statuses;
+}
+
 std::vector<OverallRecord> Store::overall() const {
   std::lock_guard lock(impl_->mutex);
   const Table& t = impl_->contents.overall;

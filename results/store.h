@@ -19,6 +19,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "results/store_types.h"
@@ -71,6 +72,9 @@ class Store {
   TaskRecord task(std::int64_t task_id) const;
   std::vector<LevelRecord> levels() const;
   std::vector<TaskRecord> tasks() const;
+  // Every task's id and status, in table order: what resumption needs, without
+  // building each task's record (a large plan's records take gigabytes).
+  std::vector<std::pair<std::int64_t, RowStatus>> task_statuses() const;
   std::vector<OverallRecord> overall() const;
   // Empty (samples == 0) for a pending task or a store without trajectories.
   simulate::Trajectory trajectory(std::int64_t task_id) const;

@@ -163,14 +163,27 @@ int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& 
   spec::SweepSpec spec = spec::read_spec_file(o.spec_file, o.overrides);
   refuse_refinement_across_machines(spec, how, shard.has_value());
   refuse_existing_store(o.store_file);
+  // Building a large plan and its physics takes seconds before the store's
+  // creation starts: its progress is printed from the start.
+  results::Store::CreationProgress progress = creation_progress(o.store_file);
+  try {
+    if (!shard) progress(0, plan::planned_task_count(spec));
+  } catch (const CreationInterrupted&) {
+    fmt::print(stderr, "stancesweep: interrupted while creating {}; no store was left behind\n", o.store_file);
+    return kExitInterrupted;
+  }
   plan::Plan plan = plan::make_plan(spec);
-  plan::Plan part = shard ? plan::shard_of(plan, *shard, "--shard") : plan;
+  // A shard's part is its own plan; otherwise the plan itself (a copy of a
+  // large plan would hold its tasks twice).
+  std::optional<plan::Plan> shard_part;
+  if (shard) shard_part = plan::shard_of(plan, *shard, "--shard");
+  const plan::Plan& part = shard_part ? *shard_part : plan;
   // The physics is built for the whole plan, so a shard's numbers are the whole study's.
   std::unique_ptr<const study::Study> physics = make_physics(o.dry_physics, spec, plan);
   results::StudyDefinition study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
   std::optional<results::Store> store;
   try {
-    store.emplace(results::Store::create(o.store_file, study, creation_progress(o.store_file)));
+    store.emplace(results::Store::create(o.store_file, study, progress));
   } catch (const CreationInterrupted&) {
     fmt::print(stderr, "stancesweep: interrupted while creating {}; no store was left behind\n", o.store_file);
     return kExitInterrupted;

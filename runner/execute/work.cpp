@@ -38,7 +38,9 @@ Work pending_work(const plan::Plan& plan, const results::Store& store, bool retr
   for (const plan::Level& level : plan.levels) work.levels.push_back(level_work(store.level(level.level_id), retry_failed));
   if (stages == Stages::OptimisationOnly) return work;
   std::unordered_map<std::int64_t, results::RowStatus> task_status;
-  for (const results::TaskRecord& record : store.tasks()) task_status.emplace(record.definition.task_id, record.state.status);
+  std::vector<std::pair<std::int64_t, results::RowStatus>> statuses = store.task_statuses();
+  task_status.reserve(statuses.size());
+  for (const auto& [id, status] : statuses) task_status.emplace(id, status);
   for (std::size_t t = 0; t < plan.tasks.size(); ++t)
     if (to_run(task_status.at(plan.tasks[t].task_id), retry_failed)) work.levels[plan.configs[plan.tasks[t].config].level].tasks.push_back(t);
   return work;

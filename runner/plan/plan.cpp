@@ -137,9 +137,11 @@ std::uint64_t axis_combinations(const std::vector<spec::SweptKey>& axes, spec::A
   return n;
 }
 
-// Counted before anything is built, so an oversized plan is refused at once
-// rather than by running out of memory.
-void check_plan_size(const spec::SweepSpec& spec) {
+struct PlanCount {
+  std::uint64_t configs = 0, tasks = 0;  // each kMaxPlanTasks + 1 once over
+};
+
+PlanCount count_plan(const spec::SweepSpec& spec) {
   const std::uint64_t limit = kMaxPlanTasks;
   std::uint64_t targets = (spec.coactivation.targets_Nm_per_rad.empty() ? spec.coactivation.levels_Nm_per_rad.size() : 1) +
                           (spec.coactivation.include_base ? 1 : 0);
@@ -148,7 +150,14 @@ void check_plan_size(const spec::SweepSpec& spec) {
                                         targets, limit);
   std::uint64_t configs = capped_product(capped_product(levels, spec.muscles.models.size(), limit),
                                          axis_combinations(spec.axes, spec::AxisStage::Task), limit);
-  std::uint64_t tasks = capped_product(configs, spec.perturbation.displacements_m.size(), limit);
+  return {configs, capped_product(configs, spec.perturbation.displacements_m.size(), limit)};
+}
+
+// Counted before anything is built, so an oversized plan is refused at once
+// rather than by running out of memory.
+void check_plan_size(const spec::SweepSpec& spec) {
+  const std::uint64_t limit = kMaxPlanTasks;
+  const auto [configs, tasks] = count_plan(spec);
   if (tasks <= limit) return;
   std::string count = configs > limit ? fmt::format("more than {} configurations", limit)
                                       : fmt::format("{} configurations x {} displacements = {} tasks", configs,
@@ -169,6 +178,8 @@ void check_combinations(const spec::SweepSpec& spec, const std::vector<Config>& 
 }
 
 }  // namespace
+
+std::uint64_t planned_task_count(const spec::SweepSpec& spec) { return count_plan(spec).tasks; }
 
 Plan make_plan(const spec::SweepSpec& spec) {
   check_plan_size(spec);

@@ -64,6 +64,9 @@ inline constexpr std::uint64_t kMaxPlanTasks = 10'000'000;
 // Every combination is read (spec::spec_at): one the specification rejects is an InputError,
 // and so is a plan of more than kMaxPlanTasks tasks (naming perturbation.displacements_m).
 Plan make_plan(const spec::SweepSpec& spec);
+// The number of tasks make_plan(spec) builds, counted without building them
+// (kMaxPlanTasks + 1 for any larger plan).
+std::uint64_t planned_task_count(const spec::SweepSpec& spec);
 
 // A displacement the refinement of a configuration's displacement axis adds.
 struct RefinementPoint {
