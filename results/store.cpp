@@ -43,7 +43,10 @@ Store Store::create(const std::string& path, const StudyDefinition& study, const
     // The contents built for writing are freed before the store is read back,
     // so a large plan's tables are not held twice.
     WriteLock lock = [&] {
-      StoreContents contents = contents_for(study, path);
+      // Building the tables in memory takes seconds for millions of rows: progress (and an interruption) is heard meanwhile.
+      StoreContents contents = contents_for(study, path, [&] {
+        if (progress) progress(0, study.tasks.size());
+      });
       return build_beside(path, Replace::No, estimated_file_bytes(contents),
                           [&](StoreFile& file) { write_structure(file, contents, utc_now(), progress); });
     }();

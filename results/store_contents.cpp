@@ -64,10 +64,27 @@ void require_distinct_displacements(const StoreContents& c, std::size_t config, 
 
 }  // namespace
 
-void StoreContents::index_rows(const std::string& path) {
+namespace {
+
+// Rows between two calls of a long loop's `tick`.
+constexpr std::size_t kTickRows = 1 << 16;
+
+void tick_every(std::size_t row, const std::function<void()>& tick) {
+  if (tick && row % kTickRows == 0) tick();
+}
+
+}  // namespace
+
+void StoreContents::index_rows(const std::string& path, const std::function<void()>& tick) {
   level_rows = unique_index(levels.strings("level_id"), path, "level");
   config_rows = unique_index(configs.strings("config_id"), path, "configuration");
-  task_rows = unique_index(tasks.ints("task_id"), path, "task");
+  const std::vector<std::int64_t>& ids = tasks.ints("task_id");
+  task_rows.clear();
+  task_rows.reserve(ids.size());
+  for (std::size_t row = 0; row < ids.size(); ++row) {
+    tick_every(row, tick);
+    if (!task_rows.emplace(ids[row], row).second) throw InputError({path, 0, {}}, fmt::format("task {} appears twice", ids[row]));
+  }
   for (const std::string& level : configs.strings("level_id")) row_of(level_rows, level, path, "level");
   task_rows_of_config.assign(configs.rows(), {});
   const auto& task_configs = tasks.strings("config_id");
@@ -75,11 +92,15 @@ void StoreContents::index_rows(const std::string& path) {
   const std::string* last_config = nullptr;
   std::size_t config_row = 0;
   for (std::size_t row = 0; row < task_configs.size(); ++row) {
+    tick_every(row, tick);
     if (!last_config || task_configs[row] != *last_config) config_row = row_of(config_rows, task_configs[row], path, "configuration");
     last_config = &task_configs[row];
     task_rows_of_config[config_row].push_back(row);
   }
-  for (std::size_t config = 0; config < task_rows_of_config.size(); ++config) require_distinct_displacements(*this, config, path);
+  for (std::size_t config = 0; config < task_rows_of_config.size(); ++config) {
+    if (tick) tick();
+    require_distinct_displacements(*this, config, path);
+  }
 }
 
 RowStatus StoreContents::task_status(std::size_t row) const { return parse_status(tasks.strings("status")[row]); }
@@ -197,7 +218,18 @@ void fill_swept_columns(StoreContents& c, const StudyDefinition& study, const st
 
 // Columns looked up once, and a configuration's tasks usually consecutive: a
 // plan of millions of tasks is filled in a fraction of a second.
-void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::string& path) {
+// Every task row pending, one column at a time (`tick` after each).
+Table pending_tasks(std::size_t rows, const std::function<void()>& tick) {
+  Table t{std::string(layout::tasks().name)};
+  for (const layout::ColumnSpec& c : layout::tasks().columns) {
+    Column& column = t.add_column(std::string(c.name), c.kind, rows);
+    if (!c.string_fill.empty()) std::get<std::vector<std::string>>(column.values).assign(rows, std::string(c.string_fill));
+    if (tick) tick();
+  }
+  return t;
+}
+
+void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::string& path, const std::function<void()>& tick) {
   auto& task_ids = c.tasks.ints("task_id");
   auto& displacements = c.tasks.doubles("displacement");
   auto& refined = c.tasks.ints("refined");
@@ -213,6 +245,7 @@ void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::strin
   const std::string* last_config = nullptr;
   std::size_t config = 0;
   for (std::size_t r = 0; r < study.tasks.size(); ++r) {
+    tick_every(r, tick);
     const TaskDefinition& task = study.tasks[r];
     if (!std::isfinite(task.displacement_m))
       throw InputError({path, 0, "tasks.displacement"}, fmt::format("task {}: the displacement must be finite", task.task_id));
@@ -228,7 +261,7 @@ void fill_tasks(StoreContents& c, const StudyDefinition& study, const std::strin
 
 }  // namespace
 
-StoreContents contents_for(const StudyDefinition& study, const std::string& path) {
+StoreContents contents_for(const StudyDefinition& study, const std::string& path, const std::function<void()>& tick) {
   require_valid_layout(study, path);
   StoreContents c;
   c.provenance = study.provenance;
@@ -236,15 +269,15 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
   c.metadata.tool_version = study.provenance.tool_version;
   c.configs = layout::make_table(layout::configs(), study.configs.size());
   c.levels = layout::make_table(layout::levels(), study.levels.size());
-  c.tasks = layout::make_table(layout::tasks(), study.tasks.size());
+  c.tasks = pending_tasks(study.tasks.size(), tick);
   c.overall = layout::make_table(layout::overall(), study.configs.size());
   fill_levels(c.levels, study, path);
   c.level_rows = unique_index(c.levels.strings("level_id"), path, "level");
   fill_configs(c, study, path);
   fill_swept_columns(c, study, path);
   c.config_rows = unique_index(c.configs.strings("config_id"), path, "configuration");
-  fill_tasks(c, study, path);
-  c.index_rows(path);
+  fill_tasks(c, study, path, tick);
+  c.index_rows(path, tick);
   c.muscle_names = study.muscle_names;
   unique_index(c.muscle_names, path, "muscle");
   c.activations.assign(study.levels.size() * study.muscle_names.size(), kNotANumber);

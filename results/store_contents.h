@@ -3,6 +3,7 @@
 // typed rows map onto table columns. Internal to results/.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -51,14 +52,16 @@ struct StoreContents {
 
   // Builds the row indexes; InputError (naming `path`) on a duplicate id or a
   // configuration or task naming something that does not exist.
-  void index_rows(const std::string& path);
+  // `tick` is called every so many rows (a large plan takes seconds): it may throw to abandon the work.
+  void index_rows(const std::string& path, const std::function<void()>& tick = {});
   StudyDefinition definition() const;
   RowStatus task_status(std::size_t row) const;
   RowStatus level_status(std::size_t row) const;
 };
 
 // A fresh store's contents: the plan filled in, every result pending.
-StoreContents contents_for(const StudyDefinition& study, const std::string& path);
+// `tick` as for index_rows: creation reports progress and notices an interruption through it.
+StoreContents contents_for(const StudyDefinition& study, const std::string& path, const std::function<void()>& tick = {});
 
 RowStatus parse_status(const std::string& text);  // std::invalid_argument if unknown
 
