@@ -58,7 +58,7 @@ Dims chunk_shape(const Dims& dims, std::size_t element_bytes, Storage storage) {
 // without elements cannot be chunked (the store writes neither any more).
 // Filled by the caller: each chunk is allocated when it is first written
 // (early allocation would leave unwritten chunks whose checksums a partial
-// write would read and fail), and the caller writes every element.
+// write would read and fail); a chunk never written reads as the fill value.
 enum class Filling { AtCreation, ByCaller };
 Handle dataset_creation_plist(hid_t file_type, const Dims& dims, const void* fill_value, Storage storage, Filling filling) {
   Handle dcpl = own_plist(H5Pcreate(H5P_DATASET_CREATE), "making dataset properties");

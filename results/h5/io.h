@@ -36,8 +36,9 @@ enum class Storage { Checksummed, Compressed };
 // Empty `dims` makes a scalar (which cannot be chunked, so has no checksum).
 Handle create_dataset(hid_t parent, const std::string& name, hid_t file_type, const Dims& dims, const void* fill_value,
                       Storage storage = Storage::Checksummed);
-// The same, uncompressed, but not filled: the caller writes every element (in
-// pieces it can report on); the fill value is still recorded for readers.
+// The same, uncompressed, but not filled: each chunk is allocated when it is
+// first written (the caller writes in pieces it can report on, or leaves
+// chunks to later commits), and a chunk never written reads as the fill value.
 Handle create_unfilled_dataset(hid_t parent, const std::string& name, hid_t file_type, const Dims& dims, const void* fill_value);
 Handle open_dataset(hid_t parent, const std::string& name);
 
