@@ -27,8 +27,12 @@ inline constexpr const char* kFormatVersionAttribute = "format_version";
 // checksum, trajectories compressed (shuffle + deflate), the study's texts
 // one-element datasets (scalars before). Format 4: trajectories as one table
 // of samples (no padding), each task's rows found by sample_offset and
-// sample_count (before: one slot of max_samples per task). Readers tell the
-// layouts apart by each dataset's shape and storage, not by the number.
+// sample_count (before: one slot of max_samples per task); the tasks' result
+// columns and the coordinate excursions are allocated chunk by chunk as
+// commits write them (unwritten chunks read as the fill value), and the tasks'
+// plan texts are as wide as their longest value. Readers tell the layouts
+// apart by each dataset's shape and storage, and by the number only where
+// storage alone cannot tell (whether a dataset may be partly unallocated).
 inline constexpr long long kFormatVersion = 4;
 inline constexpr long long kOldestFormatVersion = 1;
 inline constexpr const char* kToolVersionAttribute = "tool_version";

@@ -40,9 +40,16 @@ Store Store::create(const std::string& path, const StudyDefinition& study, const
     std::error_code unreadable;
     if (std::filesystem::exists(path, unreadable) || unreadable)
       throw InputError({path, 0, {}}, "already exists; give a new file name (or use `stancesweep resume` to continue it)");
-    StoreContents contents = contents_for(study, path);
-    WriteLock lock = build_beside(path, Replace::No, estimated_file_bytes(contents),
-                                  [&](StoreFile& file) { write_structure(file, contents, utc_now(), progress); });
+    // The contents built for writing are freed before the store is read back,
+    // so a large plan's tables are not held twice.
+    WriteLock lock = [&] {
+      // Building the tables in memory takes seconds for millions of rows: progress (and an interruption) is heard meanwhile.
+      StoreContents contents = contents_for(study, path, [&] {
+        if (progress) progress(0, study.tasks.size());
+      });
+      return build_beside(path, Replace::No, estimated_file_bytes(contents),
+                          [&](StoreFile& file) { write_structure(file, contents, utc_now(), progress); });
+    }();
     return open_writable(path, std::move(lock));
   });
 }
@@ -104,6 +111,16 @@ std::vector<TaskRecord> Store::tasks() const {
   std::vector<TaskRecord> records;
   for (std::size_t row = 0; row < impl_->contents.tasks.rows(); ++row) records.push_back(task_record(impl_->contents, row));
   return records;
+}
+
+std::vector<std::pair<std::int64_t, RowStatus>> Store::task_statuses() const {
+  std::lock_guard lock(impl_->mutex);
+  const StoreContents& c = impl_->contents;
+  const std::vector<std::int64_t>& ids = c.tasks.ints("task_id");
+  std::vector<std::pair<std::int64_t, RowStatus>> statuses;
+  statuses.reserve(ids.size());
+  for (std::size_t row = 0; row < ids.size(); ++row) statuses.emplace_back(ids[row], c.task_status(row));
+  return statuses;
 }
 
 std::vector<OverallRecord> Store::overall() const {

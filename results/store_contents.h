@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <functional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -25,7 +26,9 @@ struct StoreContents {
   std::vector<double> activations;    // levels x muscles, row-major
   std::vector<double> tendon_forces;  // levels x muscles, row-major
   // /coordinate_excursions, tasks x coordinates, row-major; a store written
-  // before it existed has none (has_excursions false, both empty).
+  // before it existed has none (has_excursions false, both empty). Empty also
+  // while no task has values (a new store, or one whose datasets hold no
+  // chunk yet): every value NaN, and a large plan holds no memory for them.
   bool has_excursions = false;
   std::vector<std::string> coordinate_names;
   std::vector<double> excursions, excursion_times;
@@ -58,14 +61,16 @@ struct StoreContents {
 
   // Builds the row indexes; InputError (naming `path`) on a duplicate id or a
   // configuration or task naming something that does not exist.
-  void index_rows(const std::string& path);
+  // `tick` is called every so many rows (a large plan takes seconds): it may throw to abandon the work.
+  void index_rows(const std::string& path, const std::function<void()>& tick = {});
   StudyDefinition definition() const;
   RowStatus task_status(std::size_t row) const;
   RowStatus level_status(std::size_t row) const;
 };
 
 // A fresh store's contents: the plan filled in, every result pending.
-StoreContents contents_for(const StudyDefinition& study, const std::string& path);
+// `tick` as for index_rows: creation reports progress and notices an interruption through it.
+StoreContents contents_for(const StudyDefinition& study, const std::string& path, const std::function<void()>& tick = {});
 
 RowStatus parse_status(const std::string& text);  // std::invalid_argument if unknown
 

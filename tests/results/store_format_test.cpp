@@ -3,8 +3,9 @@
 // answering queries with the numbers they were written with, and taking commits.
 // Format 1 predates the units attributes and the renamed target column; format
 // 2 has them but is contiguous and without checksums, its texts scalars; format
-// 3 is checksummed and compressed but holds each task's trajectory in a slot of
-// max_samples (format 4: one table of samples with offsets).
+// 3 is checksummed and compressed, every dataset written in full at creation, and
+// holds each task's trajectory in a slot of max_samples (format 4: one table of
+// samples with offsets, result columns allocated as commits write them).
 //
 // Made with: STANCESWEEP_DRY_FAIL_DISPLACEMENTS=0.1 stancesweep run format_vN.toml
 // -o format_vN.h5 --threads 1 --dry-physics, in a folder holding a copy of
@@ -48,7 +49,7 @@ TEST_P(StoreOldFormat, OpensWithItsCountsAndProvenance) {
   EXPECT_EQ(study.configs.size(), 4u);
   EXPECT_EQ(study.tasks.size(), 12u);
   EXPECT_EQ(study.provenance.spec_file, "format_v" + std::to_string(GetParam()) + ".toml");
-  EXPECT_NE(study.provenance.spec_text.find("[perturbation]"), std::string::npos);  // a scalar text before format 3
+  EXPECT_NE(study.provenance.spec_text.find("[perturbation]"), std::string::npos);  // a scalar text before format 3, a one-element dataset since
   EXPECT_FALSE(store.metadata().updated_utc.empty());
   EXPECT_EQ(store.level_counts().done, 2u);
   EXPECT_EQ(store.task_counts().done, 8u);
@@ -89,8 +90,8 @@ TEST_P(StoreOldFormat, TrajectoriesReadBack) {
   EXPECT_EQ(t.time_s.front(), -0.25);  // the perturbation starts at -duration
 }
 
-// verify reads every byte of an old store; one of format 1 or 2 has no
-// checksums, and it says so.
+// verify reads every byte of an old store and says whether it has checksums
+// (formats 1 and 2 have none, format 3 has them on every dataset).
 TEST_P(StoreOldFormat, VerifyReadsItAndSaysWhetherItHasChecksums) {
   VerifyReport r = verify_store(copy_of_store(GetParam(), "verify"));
   EXPECT_TRUE(r.intact) << r.damaged_object << ": " << r.problem;
