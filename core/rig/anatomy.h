@@ -15,6 +15,9 @@ struct Anatomy {
   // Flexion coordinates of the joints whose stiffness is reported (both legs).
   std::vector<std::string> hip_flexion{"hip_flexion_r", "hip_flexion_l"};
   std::vector<std::string> ankle_flexion{"ankle_angle_r", "ankle_angle_l"};
+  // The hip's other two rotations (the posture optimisation, method.md 2.2).
+  std::vector<std::string> hip_adduction{"hip_adduction_r", "hip_adduction_l"};
+  std::vector<std::string> hip_rotation{"hip_rotation_r", "hip_rotation_l"};
   // The free root's coordinates the standing equilibrium solves or sets.
   std::string pelvis_height = "pelvis_ty";
   std::string pelvis_tilt = "pelvis_tilt";  // sagittal pitch

@@ -121,15 +121,24 @@ StancePhysics::StancePhysics(const VariantSettings& variant, const model::Model&
       options.foot_roll_coordinates = optimize::foot_roll_coordinates(stance, options.lean_coordinates);
     }
     if (variant.posture.optimise_posture) {
-      // method.md 2.2: hip angles chosen to minimise the joint torques; the knee as given.
+      // method.md 2.2: the angles the standing constraints leave free (hip flexion
+      // and adduction) chosen to minimise the joint torques; the knee as given; hip
+      // rotation keeps the feet's toe-out (docs/optimisation.md).
       const model::Model& stance = reference_->system().model();
       const rig::Anatomy& anatomy = reference_->settings().anatomy;
       optimize::PostureOptions posture;
       posture.equilibrium = options;
-      // Hip flexion only: with adduction and rotation free too, their torques are
-      // nearly flat and the optimum drifts to 53 deg of hip rotation, where no
-      // activation set holds the model (docs/optimisation.md).
       posture.groups.push_back(coordinates_named(stance, anatomy.hip_flexion, "hip flexion"));
+      posture.groups.push_back(coordinates_named(stance, anatomy.hip_adduction, "hip adduction"));
+      posture.foot_yaw_coordinates = coordinates_named(stance, anatomy.hip_rotation, "hip rotation");
+      // Usable as the study's posture only where the muscles hold it: the base level solves there.
+      const optimize::OptimisationSettings base_settings = level_settings(variant.coactivation).optimisation;
+      posture.holdable = [&](const std::vector<double>& q, std::string& why) {
+        const optimize::LevelSolution base = optimize::optimise_level(stance, optimize::stance_posture(*reference_, q),
+                                                                      std::vector<optimize::StiffnessTarget>{}, base_settings);
+        why = base.ok ? "" : (base.message.empty() ? base.status : base.message);
+        return base.ok;
+      };
       posture_optimisation_ = optimize::optimise_posture(*reference_, nominal, posture);
       if (!posture_optimisation_->converged)
         throw InputError({variant.source_file, 0, "model.optimise_posture"}, posture_optimisation_->message);

@@ -187,7 +187,15 @@ TEST(PostureOptimisation, LowersTheJointTorquesWithTheKneeAsGivenAndIsTheStudysP
   // The table of docs/optimisation.md: method.md 2.2's angles, the product's
   // default posture (lean at the ankles), the optimised one.
   std::cout << "posture optimisation: " << po->iterations << " iterations, sum of squared joint torques "
-            << po->nominal_objective_Nm2 << " -> " << po->objective_Nm2 << " N^2 m^2\n";
+            << po->nominal_objective_Nm2 << " -> " << po->objective_Nm2 << " N^2 m^2, gradient " << po->gradient_norm
+            << " N^2 m^2/rad, " << po->free_groups << " angles chosen; " << po->note << "\n";
+  // Hip flexion is always chosen; adduction too unless the muscles cannot hold
+  // that optimum (gait2354 has no evertor: docs/optimisation.md), which the note says.
+  ASSERT_GE(po->free_groups, 1);
+  EXPECT_EQ(po->free_groups == 2, po->note.empty()) << po->note;
+  // A stationary point: the objective's gradient is at the noise of the
+  // differenced equilibria (1e-4 N m/rad in each torque, times torques of ~30 N m).
+  EXPECT_LT(po->gradient_norm, 1e-2);
   const double deg = 180.0 / M_PI;
   const std::vector<double> method = rig::initial_posture(m, "stance", {});
   for (const char* name : {"pelvis_tilt", "pelvis_list", "pelvis_rotation", "hip_flexion_r", "hip_adduction_r", "hip_rotation_r",
