@@ -309,4 +309,23 @@ std::vector<Annotation> annotations(bool keep_trajectories, const simulate::Traj
   return a;
 }
 
+std::vector<Annotation> posture_annotations() {
+  const std::string p = kPostureGroup;
+  return {
+      {p, "", "each configuration's standing posture beside the one the specification gives (method.md 2.2's table with its "
+              "overrides): one row per configuration (as configs), one column per model coordinate (as coordinate_names)"},
+      {p + "/" + kPostureConfigId, "", "the configuration of each row, as configs/config_id"},
+      {p + "/" + kCoordinateNames, "", "the model's coordinates, in model order: the columns"},
+      {p + "/" + kPostureSpecified, "rad or m", "the posture the specification gives, before the standing equilibrium"},
+      {p + "/" + kPostureStanding, "rad or m",
+       "the posture the simulations start from: the standing equilibrium, or the optimised posture with [model] optimise_posture"},
+      {p + "/" + kPostureDifference, "rad or m", "standing minus specified"},
+      {p + "/" + kPostureOptimised, "", "1 where the posture optimisation chose the standing posture, else 0"},
+      {p + "/" + kPostureObjectiveSpecified, "N^2 m^2",
+       "sum of squared joint torques of standing at the specified posture (leaned until the COM is over the BOS centroid); NaN unless optimised"},
+      {p + "/" + kPostureObjective, "N^2 m^2", "the same at the standing posture; NaN unless optimised"},
+      {p + "/" + kPostureNote, "", "which angles the posture optimisation chose and which it kept as given; empty unless optimised"},
+  };
+}
+
 }  // namespace stancesweep::results::layout

@@ -147,6 +147,20 @@ struct LevelDiagnosticMatrix {
 };
 std::span<const LevelDiagnosticMatrix> level_diagnostic_matrices();
 
+// /posture: each configuration's standing posture beside the one the
+// specification gives (method.md 2.2's table with its overrides), one row per
+// configuration (same order as /configs), one column per model coordinate
+// (names as /coordinate_excursions/coordinate_names), rad or m. Written when
+// the physics knows the postures; stores written before it have none.
+inline constexpr const char* kPostureGroup = "posture";
+inline constexpr const char* kPostureConfigId = "config_id";
+inline constexpr const char* kPostureSpecified = "specified";
+inline constexpr const char* kPostureStanding = "standing";
+inline constexpr const char* kPostureDifference = "difference";
+inline constexpr const char* kPostureOptimised = "optimised";                      // uint8 per configuration
+inline constexpr const char* kPostureObjectiveSpecified = "objective_specified_Nm2";  // N^2 m^2 per configuration
+inline constexpr const char* kPostureObjective = "objective_standing_Nm2";
+inline constexpr const char* kPostureNote = "note";
 // /trajectories: one slab per task (same order as /tasks), NaN beyond each
 // task's sample_count.
 inline constexpr const char* kTrajectoriesGroup = "trajectories";
@@ -182,5 +196,7 @@ inline constexpr const char* kDescriptionAttribute = "description";
 
 // Every group and dataset a store with these trajectories (or none) holds.
 std::vector<Annotation> annotations(bool keep_trajectories, const simulate::TrajectoryLayout& trajectories);
+// /posture's (written only when the study has postures).
+std::vector<Annotation> posture_annotations();
 
 }  // namespace stancesweep::results::layout

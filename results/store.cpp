@@ -133,6 +133,7 @@ std::vector<std::string> Store::table_names() {
   std::vector<std::string> names{"configs", "levels", "tasks", "overall", "activations", "tendon_forces", "coordinate_excursions", "excursion_times"};
   for (const layout::LevelDiagnosticMatrix& m : layout::level_diagnostic_matrices()) names.emplace_back(m.table);
   names.emplace_back("near_toe_end");
+  names.emplace_back("posture");
   return names;
 }
 
@@ -181,6 +182,27 @@ Table diagnostics_table(const StoreContents& c, std::string_view name) {
   return t;
 }
 
+// One row per configuration and coordinate: the specified and the standing
+// posture and their difference (rad or m); no rows when the store has no postures.
+Table posture_table(const StoreContents& c) {
+  Table t("posture");
+  const std::size_t columns = c.coordinate_names.size(), rows = c.postures.size() * columns;
+  for (const char* name : {"config_id", "coordinate"}) t.add_column(name, ColumnKind::String, rows);
+  for (const char* name : {"specified", "standing", "difference"}) t.add_column(name, ColumnKind::Float64, rows);
+  t.add_column("optimised", ColumnKind::Bool, rows);
+  for (std::size_t r = 0; r < c.postures.size(); ++r)
+    for (std::size_t k = 0; k < columns; ++k) {
+      const std::size_t row = r * columns + k;
+      t.strings("config_id")[row] = c.configs.strings("config_id")[r];
+      t.strings("coordinate")[row] = c.coordinate_names[k];
+      t.doubles("specified")[row] = c.postures[r].specified_q[k];
+      t.doubles("standing")[row] = c.postures[r].q[k];
+      t.doubles("difference")[row] = c.postures[r].q[k] - c.postures[r].specified_q[k];
+      t.ints("optimised")[row] = c.postures[r].optimised ? 1 : 0;
+    }
+  return t;
+}
+
 bool is_diagnostics_table(std::string_view name) {
   if (name == "near_toe_end") return true;
   for (const layout::LevelDiagnosticMatrix& m : layout::level_diagnostic_matrices())
@@ -202,6 +224,7 @@ Table Store::table(std::string_view name) const {
   if (name == "coordinate_excursions") return matrix_table("coordinate_excursions", c.tasks.column("task_id"), c.coordinate_names, c.excursions);
   if (name == "excursion_times") return matrix_table("excursion_times", c.tasks.column("task_id"), c.coordinate_names, c.excursion_times);
   if (is_diagnostics_table(name)) return diagnostics_table(c, name);
+  if (name == "posture") return posture_table(c);
   throw InputError({path(), 0, "table"}, fmt::format("no table '{}'; the tables are {}", name, join(table_names())));
 }
 

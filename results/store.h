@@ -75,7 +75,7 @@ class Store {
   // Empty (samples == 0) for a pending task or a store without trajectories.
   simulate::Trajectory trajectory(std::int64_t task_id) const;
 
-  // configs, levels, tasks, overall, activations, tendon_forces
+  // configs, levels, tasks, overall, activations, tendon_forces, ..., posture
   static std::vector<std::string> table_names();
   // InputError (key "table") for a name not in table_names().
   Table table(std::string_view name) const;

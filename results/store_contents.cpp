@@ -97,6 +97,7 @@ StudyDefinition StoreContents::definition() const {
   study.coordinate_names = coordinate_names;
   study.keep_trajectories = keep_trajectories;
   study.trajectory_layout = trajectory_layout;
+  study.postures = postures;
   return study;
 }
 
@@ -232,6 +233,15 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
     c.level_diagnostics.emplace_back(study.levels.size() * c.diagnostic_columns(m), kNotANumber);
   c.keep_trajectories = study.keep_trajectories;
   if (c.keep_trajectories) c.trajectory_layout = study.trajectory_layout;
+  if (!study.postures.empty()) {
+    if (study.postures.size() != study.configs.size())
+      throw std::invalid_argument(fmt::format("{} postures for {} configurations", study.postures.size(), study.configs.size()));
+    for (const ConfigPosture& p : study.postures)
+      if (p.q.size() != study.coordinate_names.size() || p.specified_q.size() != study.coordinate_names.size())
+        throw std::invalid_argument(fmt::format("a posture has {} and {} values for {} coordinates", p.specified_q.size(), p.q.size(),
+                                                study.coordinate_names.size()));
+    c.postures = study.postures;
+  }
   return c;
 }
 

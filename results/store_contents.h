@@ -36,6 +36,9 @@ struct StoreContents {
   std::size_t diagnostic_columns(const layout::LevelDiagnosticMatrix& m) const {
     return m.per_muscle ? muscle_names.size() : coordinate_names.size();
   }
+  // /posture, one per configuration (configs order), or none (stores written
+  // before it, and studies whose physics has no postures).
+  std::vector<ConfigPosture> postures;
   bool keep_trajectories = false;
   // study/summary as stored (layout::kSummary); empty in stores written before it.
   std::vector<std::int64_t> summary;

@@ -162,6 +162,52 @@ void write_level_diagnostics(StoreFile& file, const StoreContents& c) {
     h5::create_dataset(group.get(), std::string(m.name), H5T_IEEE_F64LE, {c.levels.rows(), c.diagnostic_columns(m)}, &nan);
 }
 
+// Small and written once: the values go in at creation, with their annotations.
+void write_posture(StoreFile& file, const StoreContents& c) {
+  if (c.postures.empty()) return;
+  h5::Handle group = h5::create_group(file.root(), layout::kPostureGroup);
+  create_name_list(group.get(), layout::kPostureConfigId, c.configs.strings("config_id"));
+  create_name_list(group.get(), layout::kCoordinateNames, c.coordinate_names);
+  const std::size_t rows = c.postures.size(), columns = c.coordinate_names.size();
+  std::vector<double> specified, standing, difference, objective_specified, objective;
+  std::vector<std::uint8_t> optimised;
+  std::vector<std::string> notes;
+  for (const ConfigPosture& p : c.postures) {
+    for (std::size_t k = 0; k < columns; ++k) {
+      specified.push_back(p.specified_q[k]);
+      standing.push_back(p.q[k]);
+      difference.push_back(p.q[k] - p.specified_q[k]);
+    }
+    optimised.push_back(p.optimised ? 1 : 0);
+    objective_specified.push_back(p.objective_specified_Nm2);
+    objective.push_back(p.objective_Nm2);
+    notes.push_back(p.note);
+  }
+  double nan = kNotANumber;
+  auto matrix = [&](const char* name, const std::vector<double>& values) {
+    h5::Handle d = h5::create_dataset(group.get(), name, H5T_IEEE_F64LE, {rows, columns}, &nan);
+    h5::write_whole(d.get(), H5T_NATIVE_DOUBLE, values.data());
+  };
+  matrix(layout::kPostureSpecified, specified);
+  matrix(layout::kPostureStanding, standing);
+  matrix(layout::kPostureDifference, difference);
+  auto vector = [&](const char* name, const std::vector<double>& values) {
+    h5::Handle d = h5::create_dataset(group.get(), name, H5T_IEEE_F64LE, {rows}, &nan);
+    h5::write_whole(d.get(), H5T_NATIVE_DOUBLE, values.data());
+  };
+  vector(layout::kPostureObjectiveSpecified, objective_specified);
+  vector(layout::kPostureObjective, objective);
+  std::uint8_t no = 0;
+  h5::Handle flags = h5::create_dataset(group.get(), layout::kPostureOptimised, H5T_STD_U8LE, {rows}, &no);
+  h5::write_whole(flags.get(), H5T_NATIVE_UINT8, optimised.data());
+  create_name_list(group.get(), layout::kPostureNote, notes);
+  for (const layout::Annotation& a : layout::posture_annotations()) {
+    h5::Handle object = a.path.find('/') == std::string::npos ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
+    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
+    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
+  }
+}
+
 void write_trajectory_structure(StoreFile& file, const StoreContents& c) {
   h5::Handle group = h5::create_group(file.root(), layout::kTrajectoriesGroup);
   const simulate::TrajectoryLayout& t = c.trajectory_layout;
@@ -233,6 +279,7 @@ void write_structure(StoreFile& file, const StoreContents& c, const std::string&
   write_activations(file, c);
   write_excursions(file, c);
   write_level_diagnostics(file, c);
+  write_posture(file, c);
   create_summary(file, c);
   if (c.keep_trajectories) write_trajectory_structure(file, c);
   annotate(file, c);

@@ -243,6 +243,37 @@ void read_level_diagnostics(StoreFile& file, StoreContents& c) {
     read_matrix(file, group + "/" + std::string(m.name), c.levels.rows(), c.diagnostic_columns(m), c.level_diagnostics.emplace_back());
 }
 
+// Absent from stores written before it (and from studies without postures).
+void read_posture(StoreFile& file, StoreContents& c) {
+  const std::string group = layout::kPostureGroup;
+  if (!h5::has_object(file.root(), group)) return;
+  const std::vector<std::string> coordinates = read_name_list(file, group + "/" + layout::kCoordinateNames);
+  if (c.has_excursions && coordinates != c.coordinate_names)
+    reject(file.path(), "/" + group, "its coordinate names differ from /coordinate_excursions/coordinate_names");
+  const std::size_t rows = c.configs.rows(), columns = coordinates.size();
+  if (read_names(file, group + "/" + layout::kPostureConfigId, rows) != c.configs.strings("config_id"))
+    reject(file.path(), "/" + group + "/" + layout::kPostureConfigId, "must list the configurations of /configs, in order");
+  std::vector<double> specified, standing, objective_specified(rows), objective(rows);
+  read_matrix(file, group + "/" + layout::kPostureSpecified, rows, columns, specified);
+  read_matrix(file, group + "/" + layout::kPostureStanding, rows, columns, standing);
+  h5::read_whole(checked_dataset(file, group + "/" + layout::kPostureObjectiveSpecified, {rows}, H5T_FLOAT), H5T_NATIVE_DOUBLE,
+                 objective_specified.data());
+  h5::read_whole(checked_dataset(file, group + "/" + layout::kPostureObjective, {rows}, H5T_FLOAT), H5T_NATIVE_DOUBLE, objective.data());
+  std::vector<std::uint8_t> optimised(rows);
+  h5::read_whole(checked_dataset(file, group + "/" + layout::kPostureOptimised, {rows}, H5T_INTEGER), H5T_NATIVE_UINT8, optimised.data());
+  const std::vector<std::string> notes = read_names(file, group + "/" + layout::kPostureNote, rows);
+  for (std::size_t r = 0; r < rows; ++r) {
+    ConfigPosture p;
+    p.specified_q.assign(specified.begin() + std::ptrdiff_t(r * columns), specified.begin() + std::ptrdiff_t((r + 1) * columns));
+    p.q.assign(standing.begin() + std::ptrdiff_t(r * columns), standing.begin() + std::ptrdiff_t((r + 1) * columns));
+    p.optimised = optimised[r] != 0;
+    p.objective_specified_Nm2 = objective_specified[r];
+    p.objective_Nm2 = objective[r];
+    p.note = notes[r];
+    c.postures.push_back(std::move(p));
+  }
+}
+
 // The layout is read from the datasets' shapes, then every dataset is checked against it.
 void read_trajectory_layout(StoreFile& file, StoreContents& c) {
   std::string group = layout::kTrajectoriesGroup;
@@ -287,6 +318,7 @@ StoreContents load_contents(StoreFile& file) {
     read_activations(file, c);
     read_excursions(file, c);
     read_level_diagnostics(file, c);
+    read_posture(file, c);
     read_trajectory_layout(file, c);
     return c;
   } catch (const h5::Error& e) {

@@ -54,6 +54,17 @@ struct Provenance {
   std::string tool_version;
 };
 
+// A configuration's standing posture beside the specified one (/posture), in
+// the order of StudyDefinition::coordinate_names, rad or m.
+struct ConfigPosture {
+  std::vector<double> specified_q;
+  std::vector<double> q;
+  bool optimised = false;
+  double objective_specified_Nm2 = kNotANumber;  // sum of squared joint torques, NaN unless optimised
+  double objective_Nm2 = kNotANumber;
+  std::string note;
+};
+
 struct StudyDefinition {
   Provenance provenance;
   std::vector<LevelDefinition> levels;
@@ -66,6 +77,9 @@ struct StudyDefinition {
   std::vector<std::string> coordinate_names;  // columns of /coordinate_excursions, in the model's order
   bool keep_trajectories = false;
   simulate::TrajectoryLayout trajectory_layout;  // used when keep_trajectories
+  // One per configuration (configs order), or none: /posture is written only
+  // when every configuration's is known. Stores written before read none.
+  std::vector<ConfigPosture> postures;
 };
 
 // ---- What the stages produce (committed in batches) ----

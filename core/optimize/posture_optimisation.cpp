@@ -31,7 +31,7 @@ std::vector<double> place_feet(const model::Model& m, std::vector<double> q, con
     const int unknown[3] = {ankles[leg], subtalars[leg], yaws[leg]};
     const int foot = m.joints[m.coordinates[subtalars[leg]].joint].child_body;
     const SimTK::Mat33 target = wanted[foot].R().asMat33();
-    auto error = [&](const std::vector<double>& x) {
+    auto error = [&](const std::vector<double>& x) -> Eigen::Vector3d {
       const std::vector<SimTK::Transform> poses = multibody::body_poses(m, x);
       const SimTK::Mat33 e = ~target * poses[foot].R().asMat33();
       return Eigen::Vector3d(e(2, 1) - e(1, 2), e(0, 2) - e(2, 0), e(1, 0) - e(0, 1)) / 2.0;

@@ -105,6 +105,7 @@ StancePhysics::StancePhysics(const VariantSettings& variant, const model::Model&
       keep_trajectories_(variant.integration.record_trajectory),
       integration_(integration_settings_of(variant)) {
   const std::vector<double> nominal = rig::initial_posture(model, variant.posture.preset, variant.posture.overrides_deg_or_m);
+  specified_q_ = nominal;
 
   build_models(variant, model, muscle_models, nominal, {});
 
@@ -195,6 +196,21 @@ void StancePhysics::build_models(const VariantSettings& variant, const model::Mo
     *first = std::make_unique<simulate::StanceModel>(model, settings(kMuscleModels.front()));
   }
   reference_ = first->get();
+}
+
+StandingPosture StancePhysics::standing_posture() const {
+  StandingPosture p;
+  p.specified_q = specified_q_;
+  p.q = equilibrium_.q;
+  if (posture_optimisation_) {
+    const optimize::PostureOptimisation& po = *posture_optimisation_;
+    p.optimised = true;
+    p.objective_specified_Nm2 = po.nominal_objective_Nm2;
+    p.objective_Nm2 = po.objective_Nm2;
+    p.note = fmt::format("{} iterations; chosen: hip flexion{}", po.iterations, po.free_groups > 1 ? ", hip adduction" : "");
+    if (!po.note.empty()) p.note += "; " + po.note;
+  }
+  return p;
 }
 
 ResolvedLevel StancePhysics::level_settings(const CoactivationSettings& coactivation) const {
@@ -420,6 +436,9 @@ class StanceStudy final : public Study {
 
   const simulate::TrajectoryLayout& layout() const override { return layout_; }
   std::size_t variants_compiled() const override { return variants_.size(); }
+  std::optional<StandingPosture> posture(const std::string& config_id) const override {
+    return variants_[find(configs_, config_id, "configuration").variant]->standing_posture();
+  }
 
   LevelOutcome optimise(const Level& level) const override {
     count_optimisation();

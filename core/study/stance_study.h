@@ -63,6 +63,9 @@ class StancePhysics final : public Study {
   const std::optional<optimize::PostureOptimisation>& posture_optimisation() const { return posture_optimisation_; }
   // Model coordinates (rad or m) of the optimisation and of every initial state.
   const std::vector<double>& posture_q() const { return equilibrium_.q; }
+  // The standing posture beside the specified one (every configuration of this variant).
+  StandingPosture standing_posture() const;
+  std::optional<StandingPosture> posture(const std::string&) const override { return standing_posture(); }
   const optimize::StaticPosture& static_posture() const { return posture_; }
   const optimize::OptimisationSettings& optimisation_settings() const { return level_settings_.optimisation; }
   const simulate::IntegrationSettings& integration_settings() const { return integration_; }
@@ -100,6 +103,7 @@ class StancePhysics final : public Study {
   const simulate::StanceModel* reference_ = nullptr;
   optimize::StandingEquilibrium equilibrium_;
   std::optional<optimize::PostureOptimisation> posture_optimisation_;
+  std::vector<double> specified_q_;  // the specification's posture, before the equilibrium
   optimize::StaticPosture posture_;
   ResolvedLevel level_settings_;                    // the variant's own
   std::array<std::vector<int>, 4> joint_coordinates_;  // hip, knee, ankle flexion, lumbar extension: the reported stiffness

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,20 @@ struct TaskOutcome : simulate::TaskMetrics {
   simulate::Trajectory trajectory;  // empty when the specification keeps none
 };
 
+// The posture a configuration's simulations start from, beside the one the
+// specification gives (method.md 2.2's table with its overrides), both in model
+// coordinate order (rad or m).
+struct StandingPosture {
+  std::vector<double> specified_q;
+  std::vector<double> q;
+  bool optimised = false;  // chosen by the posture optimisation ([model] optimise_posture)
+  // Sum of squared joint torques of standing (N^2 m^2) at the specified
+  // posture (with the lean at the ankles) and at q; NaN unless optimised.
+  double objective_specified_Nm2 = std::numeric_limits<double>::quiet_NaN();
+  double objective_Nm2 = std::numeric_limits<double>::quiet_NaN();
+  std::string note;  // which angles were chosen and which kept as given
+};
+
 class Study {
  public:
   virtual ~Study() = default;
@@ -59,6 +74,11 @@ class Study {
   // stages: one compiled variant per plan variant (shared by every thread and
   // every task of it), one optimisation per level asked for.
   virtual std::size_t variants_compiled() const = 0;
+  // The configuration's standing posture; nullopt when the study has none (the dry study).
+  virtual std::optional<StandingPosture> posture(const std::string& config_id) const {
+    (void)config_id;
+    return std::nullopt;
+  }
   std::size_t optimisations_run() const { return optimisations_.load(); }
 
  protected:

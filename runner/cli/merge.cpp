@@ -1,6 +1,7 @@
 // merge: the shard stores of one study into one store (docs/cluster.md).
 #include <spdlog/spdlog.h>
 
+#include <map>
 #include <memory>
 
 #include "core/common/input_error.h"
@@ -24,7 +25,7 @@ struct MergeCommandOptions {
 
 // The whole study the first shard belongs to, as a one-machine run's store
 // defines it: its specification planned again, under the shards' provenance.
-results::StudyDefinition whole_study_of(const std::string& shard_path) {
+results::StudyDefinition whole_study_of(const std::string& shard_path, const std::vector<std::string>& shard_files) {
   results::StudyDefinition shard = results::Store::open(shard_path, results::Store::Access::ReadOnly).definition();
   spec::SweepSpec spec = execute::stored_spec(shard.provenance, shard_path);
   execute::require_same_model(spec, shard.provenance, shard_path);
@@ -32,13 +33,28 @@ results::StudyDefinition whole_study_of(const std::string& shard_path) {
   layout.muscle_names = shard.muscle_names;
   results::StudyDefinition whole = execute::make_study_definition(spec, plan::make_plan(spec), layout, shard.provenance.tool_version);
   whole.provenance = shard.provenance;
+  // Each shard holds the postures of its own configurations (every shard's
+  // physics was compiled for the whole plan): the whole study's, by configuration.
+  std::map<std::string, results::ConfigPosture> postures;
+  for (const std::string& file : shard_files) {
+    const results::StudyDefinition d = results::Store::open(file, results::Store::Access::ReadOnly).definition();
+    for (std::size_t k = 0; k < d.postures.size() && k < d.configs.size(); ++k) postures.emplace(d.configs[k].config_id, d.postures[k]);
+  }
+  for (const results::ConfigDefinition& c : whole.configs) {
+    auto it = postures.find(c.config_id);
+    if (it == postures.end()) {
+      whole.postures.clear();
+      break;
+    }
+    whole.postures.push_back(it->second);
+  }
   return whole;
 }
 
 int merge_shards(const MergeCommandOptions& o) {
   results::MergeOptions options;
   options.partial = o.partial;
-  results::MergeSummary summary = results::merge_stores(o.out_file, whole_study_of(o.shard_files.front()), o.shard_files, options);
+  results::MergeSummary summary = results::merge_stores(o.out_file, whole_study_of(o.shard_files.front(), o.shard_files), o.shard_files, options);
   spdlog::info("merged {} shard stores into {}: {} levels and {} tasks", o.shard_files.size(), o.out_file, summary.levels_committed,
                summary.tasks_committed);
   if (summary.levels_missing + summary.tasks_missing > 0)

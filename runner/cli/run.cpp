@@ -113,7 +113,7 @@ int run_session(results::Store& store, plan::Plan plan, const study::Study& phys
     }
     plan = plan::with_refinement_points(plan, points);
     std::string path = store.path();
-    results::StudyDefinition study = execute::make_study_definition(spec, plan, physics.layout(), stancesweep_version());
+    results::StudyDefinition study = execute::make_study_definition(spec, plan, physics, stancesweep_version());
     store.close();
     store = results::Store::extend(path, study);
     spdlog::info("refinement round {}: {} tasks added", round + 1, points.size());
@@ -167,7 +167,7 @@ int run_new_sweep(const SweepOptions& o, execute::Stages stages, SessionRunner& 
   plan::Plan part = shard ? plan::shard_of(plan, *shard, "--shard") : plan;
   // The physics is built for the whole plan, so a shard's numbers are the whole study's.
   std::unique_ptr<const study::Study> physics = make_physics(o.dry_physics, spec, plan);
-  results::StudyDefinition study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
+  results::StudyDefinition study = execute::make_study_definition(spec, part, *physics, stancesweep_version());
   std::optional<results::Store> store;
   try {
     store.emplace(results::Store::create(o.store_file, study, creation_progress(o.store_file)));
@@ -279,11 +279,11 @@ int resume_sweep(const ResumeOptions& o, SessionRunner& how) {
   plan::Plan plan = execute::with_stored_refinement(plan::make_plan(spec),
                                                     results::Store::open(o.store_file, results::Store::Access::ReadOnly).definition());
   std::unique_ptr<const study::Study> physics = make_physics(o.dry_physics, spec, plan);
-  results::StudyDefinition study = execute::make_study_definition(spec, plan, physics->layout(), stancesweep_version());
+  results::StudyDefinition study = execute::make_study_definition(spec, plan, *physics, stancesweep_version());
   results::Store store =
       extends ? results::Store::extend(o.store_file, study) : results::Store::open(o.store_file, results::Store::Access::ReadWrite);
   plan::Plan part = extends ? plan : part_in_store(plan, store);
-  if (part.tasks.size() < plan.tasks.size()) study = execute::make_study_definition(spec, part, physics->layout(), stancesweep_version());
+  if (part.tasks.size() < plan.tasks.size()) study = execute::make_study_definition(spec, part, *physics, stancesweep_version());
   execute::require_same_study(store.definition(), study, o.store_file);
   if (extends) spdlog::info("extended {} to {} levels and {} tasks", o.store_file, study.levels.size(), study.tasks.size());
   return run_session(store, part, *physics, execute::pending_work(part, store, o.retry_failed, execute::Stages::OptimisationAndSimulation),

@@ -75,6 +75,20 @@ results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, cons
   return study;
 }
 
+results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan, const study::Study& physics,
+                                               const std::string& tool_version) {
+  results::StudyDefinition study = make_study_definition(spec, plan, physics.layout(), tool_version);
+  for (const plan::Config& config : plan.configs) {
+    std::optional<study::StandingPosture> p = physics.posture(config.config_id);
+    if (!p || p->q.size() != study.coordinate_names.size() || p->specified_q.size() != study.coordinate_names.size()) {
+      study.postures.clear();
+      break;
+    }
+    study.postures.push_back({p->specified_q, p->q, p->optimised, p->objective_specified_Nm2, p->objective_Nm2, p->note});
+  }
+  return study;
+}
+
 results::LevelResult to_level_result(const plan::Level& level, const study::LevelOutcome& outcome, std::size_t muscle_count) {
   results::LevelResult r;
   r.level_id = level.level_id;

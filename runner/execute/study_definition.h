@@ -17,6 +17,12 @@ namespace stancesweep::execute {
 results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan,
                                                const simulate::TrajectoryLayout& layout, const std::string& tool_version);
 
+// The same with the muscles and trajectory shape of `physics`, and the standing
+// posture of every configuration beside the specified one (none when the
+// physics has no postures, as the dry study).
+results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan, const study::Study& physics,
+                                               const std::string& tool_version);
+
 // Per-muscle values the outcome leaves empty (a failed level's activations)
 // become `muscle_count` NaNs, as the store holds them.
 results::LevelResult to_level_result(const plan::Level& level, const study::LevelOutcome& outcome, std::size_t muscle_count);
