@@ -316,6 +316,7 @@ std::vector<Annotation> posture_annotations() {
               "overrides): one row per configuration (as configs), one column per model coordinate (as coordinate_names)"},
       {p + "/" + kPostureConfigId, "", "the configuration of each row, as configs/config_id"},
       {p + "/" + kCoordinateNames, "", "the model's coordinates, in model order: the columns"},
+      {p + "/" + kPostureUnits, "", "each coordinate's unit: rad (rotational) or m (translational)"},
       {p + "/" + kPostureSpecified, "rad or m", "the posture the specification gives, before the standing equilibrium"},
       {p + "/" + kPostureStanding, "rad or m",
        "the posture the simulations start from: the standing equilibrium, or the optimised posture with [model] optimise_posture"},

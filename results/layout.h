@@ -161,6 +161,7 @@ inline constexpr const char* kPostureOptimised = "optimised";                   
 inline constexpr const char* kPostureObjectiveSpecified = "objective_specified_Nm2";  // N^2 m^2 per configuration
 inline constexpr const char* kPostureObjective = "objective_standing_Nm2";
 inline constexpr const char* kPostureNote = "note";
+inline constexpr const char* kPostureUnits = "coordinate_units";  // "rad" or "m" per coordinate
 // /trajectories: one slab per task (same order as /tasks), NaN beyond each
 // task's sample_count.
 inline constexpr const char* kTrajectoriesGroup = "trajectories";

@@ -187,7 +187,7 @@ Table diagnostics_table(const StoreContents& c, std::string_view name) {
 Table posture_table(const StoreContents& c) {
   Table t("posture");
   const std::size_t columns = c.coordinate_names.size(), rows = c.postures.size() * columns;
-  for (const char* name : {"config_id", "coordinate"}) t.add_column(name, ColumnKind::String, rows);
+  for (const char* name : {"config_id", "coordinate", "unit"}) t.add_column(name, ColumnKind::String, rows);
   for (const char* name : {"specified", "standing", "difference"}) t.add_column(name, ColumnKind::Float64, rows);
   t.add_column("optimised", ColumnKind::Bool, rows);
   for (std::size_t r = 0; r < c.postures.size(); ++r)
@@ -195,6 +195,7 @@ Table posture_table(const StoreContents& c) {
       const std::size_t row = r * columns + k;
       t.strings("config_id")[row] = c.configs.strings("config_id")[r];
       t.strings("coordinate")[row] = c.coordinate_names[k];
+      t.strings("unit")[row] = c.postures[r].units[k];
       t.doubles("specified")[row] = c.postures[r].specified_q[k];
       t.doubles("standing")[row] = c.postures[r].q[k];
       t.doubles("difference")[row] = c.postures[r].q[k] - c.postures[r].specified_q[k];

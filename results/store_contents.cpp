@@ -237,9 +237,10 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
     if (study.postures.size() != study.configs.size())
       throw std::invalid_argument(fmt::format("{} postures for {} configurations", study.postures.size(), study.configs.size()));
     for (const ConfigPosture& p : study.postures)
-      if (p.q.size() != study.coordinate_names.size() || p.specified_q.size() != study.coordinate_names.size())
-        throw std::invalid_argument(fmt::format("a posture has {} and {} values for {} coordinates", p.specified_q.size(), p.q.size(),
-                                                study.coordinate_names.size()));
+      if (p.q.size() != study.coordinate_names.size() || p.specified_q.size() != study.coordinate_names.size() ||
+          p.units != study.postures.front().units || p.units.size() != study.coordinate_names.size())
+        throw std::invalid_argument(fmt::format("a posture has {} and {} values and {} units for {} coordinates (units alike in all)",
+                                                p.specified_q.size(), p.q.size(), p.units.size(), study.coordinate_names.size()));
     c.postures = study.postures;
   }
   return c;

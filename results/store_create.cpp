@@ -168,6 +168,7 @@ void write_posture(StoreFile& file, const StoreContents& c) {
   h5::Handle group = h5::create_group(file.root(), layout::kPostureGroup);
   create_name_list(group.get(), layout::kPostureConfigId, c.configs.strings("config_id"));
   create_name_list(group.get(), layout::kCoordinateNames, c.coordinate_names);
+  create_name_list(group.get(), layout::kPostureUnits, c.postures.front().units);
   const std::size_t rows = c.postures.size(), columns = c.coordinate_names.size();
   std::vector<double> specified, standing, difference, objective_specified, objective;
   std::vector<std::uint8_t> optimised;

@@ -262,10 +262,12 @@ void read_posture(StoreFile& file, StoreContents& c) {
   std::vector<std::uint8_t> optimised(rows);
   h5::read_whole(checked_dataset(file, group + "/" + layout::kPostureOptimised, {rows}, H5T_INTEGER), H5T_NATIVE_UINT8, optimised.data());
   const std::vector<std::string> notes = read_names(file, group + "/" + layout::kPostureNote, rows);
+  const std::vector<std::string> units = read_names(file, group + "/" + layout::kPostureUnits, columns);
   for (std::size_t r = 0; r < rows; ++r) {
     ConfigPosture p;
     p.specified_q.assign(specified.begin() + std::ptrdiff_t(r * columns), specified.begin() + std::ptrdiff_t((r + 1) * columns));
     p.q.assign(standing.begin() + std::ptrdiff_t(r * columns), standing.begin() + std::ptrdiff_t((r + 1) * columns));
+    p.units = units;
     p.optimised = optimised[r] != 0;
     p.objective_specified_Nm2 = objective_specified[r];
     p.objective_Nm2 = objective[r];

@@ -59,6 +59,7 @@ struct Provenance {
 struct ConfigPosture {
   std::vector<double> specified_q;
   std::vector<double> q;
+  std::vector<std::string> units;  // per coordinate: "rad" or "m"
   bool optimised = false;
   double objective_specified_Nm2 = kNotANumber;  // sum of squared joint torques, NaN unless optimised
   double objective_Nm2 = kNotANumber;

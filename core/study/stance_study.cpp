@@ -202,6 +202,8 @@ StandingPosture StancePhysics::standing_posture() const {
   StandingPosture p;
   p.specified_q = specified_q_;
   p.q = equilibrium_.q;
+  for (const model::Coordinate& c : reference_->system().model().coordinates)
+    p.units.push_back(c.motion == model::MotionType::Rotational ? "rad" : "m");
   if (posture_optimisation_) {
     const optimize::PostureOptimisation& po = *posture_optimisation_;
     p.optimised = true;

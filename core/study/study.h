@@ -50,6 +50,7 @@ struct TaskOutcome : simulate::TaskMetrics {
 struct StandingPosture {
   std::vector<double> specified_q;
   std::vector<double> q;
+  std::vector<std::string> units;  // per coordinate: "rad" or "m"
   bool optimised = false;  // chosen by the posture optimisation ([model] optimise_posture)
   // Sum of squared joint torques of standing (N^2 m^2) at the specified
   // posture (with the lean at the ankles) and at q; NaN unless optimised.

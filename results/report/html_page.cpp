@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "results/report/level_diagnostics.h"
+#include "results/report/posture_table.h"
 #include "results/report/stability_warnings.h"
 
 namespace stancesweep::results::report {
@@ -278,7 +279,7 @@ std::string render_html(const Report& r) {
       esc(r.generator_version), esc(r.study.definition.provenance.spec_file), kStyle);
   page += header_html(r) + banners_html(r.study) + status_html(r.study);
   for (const Figure& f : r.figures) page += figure_html(f);
-  page += summary_html(r.study) + level_diagnostics_html(r.study) + groups_html(r.muscle_groups) + specification_html(r.study) + provenance_html(r);
+  page += summary_html(r.study) + level_diagnostics_html(r.study) + posture_html(r.study) + groups_html(r.muscle_groups) + specification_html(r.study) + provenance_html(r);
   return page + data_block(r) + "</body></html>\n";
 }
 

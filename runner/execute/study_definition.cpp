@@ -84,7 +84,7 @@ results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, cons
       study.postures.clear();
       break;
     }
-    study.postures.push_back({p->specified_q, p->q, p->optimised, p->objective_specified_Nm2, p->objective_Nm2, p->note});
+    study.postures.push_back({p->specified_q, p->q, p->units, p->optimised, p->objective_specified_Nm2, p->objective_Nm2, p->note});
   }
   return study;
 }
