@@ -43,6 +43,8 @@ std::vector<std::string> attributes_of(hid_t file, const char* object) {
 
 TEST(LayoutDocument, NamesEveryDatasetAndAttributeOfAStore) {
   StudyDefinition study = test::make_study();  // with trajectories and muscle forces: every optional dataset
+  for (std::size_t c = 0; c < study.configs.size(); ++c)  // and /posture
+    study.postures.push_back({{-0.28, 0.0, 0.0}, {-0.28, 0.08, 0.0}, {"rad", "m", "rad"}, c % 2 == 0, 1943.6, 1528.1, "note"});
   std::string path = test::temp_dir("layout-doc") + "/study.h5";
   Store::create(path, study).close();
   std::string doc = test::read_text(test::source_path("schemas/results-layout.md"));

@@ -16,3 +16,4 @@ ss_add_test(test_results_report_browser SOURCES report_browser_test.cpp headless
 ss_add_test(test_results_report_size SOURCES report_size_test.cpp LIBS ss_report_test_fixture)
 ss_add_test(test_results_report_axes SOURCES report_axes_test.cpp LIBS ss_report_test_fixture ss_report)
 ss_add_test(test_results_report_muscle_pairs SOURCES muscle_pairs_test.cpp LIBS ss_report)
+ss_add_test(test_results_report_posture SOURCES posture_table_test.cpp LIBS ss_report_test_fixture ss_report stancesweep_hdf5)
