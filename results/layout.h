@@ -164,6 +164,22 @@ inline constexpr const char* kMembership = "membership";          // uint8 (leve
 inline constexpr const char* kGroupPosture = "posture";           // float64 (levels, coordinates)
 inline constexpr const char* kMinMomentArm = "min_moment_arm";    // float64 (1), m
 
+// /posture: each configuration's standing posture beside the one the
+// specification gives (method.md 2.2's table with its overrides), one row per
+// configuration (same order as /configs), one column per model coordinate
+// (names as /coordinate_excursions/coordinate_names), rad or m. Written when
+// the physics knows the postures; stores written before it have none.
+inline constexpr const char* kPostureGroup = "posture";
+inline constexpr const char* kPostureConfigId = "config_id";
+inline constexpr const char* kPostureSpecified = "specified";
+inline constexpr const char* kPostureStanding = "standing";
+inline constexpr const char* kPostureDifference = "difference";
+inline constexpr const char* kPostureOptimised = "optimised";                      // uint8 per configuration
+inline constexpr const char* kPostureObjectiveSpecified = "objective_specified_Nm2";  // N^2 m^2 per configuration
+inline constexpr const char* kPostureObjective = "objective_standing_Nm2";
+inline constexpr const char* kPostureNote = "note";
+inline constexpr const char* kPostureUnits = "coordinate_units";  // "rad" or "m" per coordinate
+
 // /trajectories: per task (same order as /tasks) sample_count and
 // sample_offset; the samples of every task in one table (time, q, ... one row
 // per sample), task after task in commit order: a task's samples are rows
@@ -214,5 +230,7 @@ std::vector<Annotation> muscle_group_annotations();
 
 // Every group and dataset a store with these trajectories (or none) holds, but /muscle_groups.
 std::vector<Annotation> annotations(bool keep_trajectories, const simulate::TrajectoryLayout& trajectories);
+// /posture's (written only when the study has postures).
+std::vector<Annotation> posture_annotations();
 
 }  // namespace stancesweep::results::layout

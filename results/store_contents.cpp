@@ -129,6 +129,7 @@ StudyDefinition StoreContents::definition() const {
   study.keep_trajectories = keep_trajectories;
   study.trajectory_layout = trajectory_layout;
   study.muscle_groups = muscle_groups;
+  study.postures = postures;
   return study;
 }
 
@@ -319,6 +320,16 @@ StoreContents contents_for(const StudyDefinition& study, const std::string& path
   c.keep_trajectories = study.keep_trajectories;
   if (c.keep_trajectories) c.trajectory_layout = study.trajectory_layout;
   c.next_sample_row = 0;
+  if (!study.postures.empty()) {
+    if (study.postures.size() != study.configs.size())
+      throw std::invalid_argument(fmt::format("{} postures for {} configurations", study.postures.size(), study.configs.size()));
+    for (const ConfigPosture& p : study.postures)
+      if (p.q.size() != study.coordinate_names.size() || p.specified_q.size() != study.coordinate_names.size() ||
+          p.units != study.postures.front().units || p.units.size() != study.coordinate_names.size())
+        throw std::invalid_argument(fmt::format("a posture has {} and {} values and {} units for {} coordinates (units alike in all)",
+                                                p.specified_q.size(), p.q.size(), p.units.size(), study.coordinate_names.size()));
+    c.postures = study.postures;
+  }
   return c;
 }
 

@@ -42,6 +42,9 @@ struct StoreContents {
   }
   // /muscle_groups as stored; empty when the store has none (written before it).
   MuscleGroupsDefinition muscle_groups;
+  // /posture, one per configuration (configs order), or none (stores written
+  // before it, and studies whose physics has no postures).
+  std::vector<ConfigPosture> postures;
   bool keep_trajectories = false;
   // study/summary as stored (layout::kSummary); empty in stores written before it.
   std::vector<std::int64_t> summary;

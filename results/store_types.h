@@ -78,6 +78,18 @@ struct Provenance {
   std::string tool_version;
 };
 
+// A configuration's standing posture beside the specified one (/posture), in
+// the order of StudyDefinition::coordinate_names, rad or m.
+struct ConfigPosture {
+  std::vector<double> specified_q;
+  std::vector<double> q;
+  std::vector<std::string> units;  // per coordinate: "rad" or "m"
+  bool optimised = false;
+  double objective_specified_Nm2 = kNotANumber;  // sum of squared joint torques, NaN unless optimised
+  double objective_Nm2 = kNotANumber;
+  std::string note;
+};
+
 struct StudyDefinition {
   Provenance provenance;
   std::vector<LevelDefinition> levels;
@@ -91,6 +103,9 @@ struct StudyDefinition {
   bool keep_trajectories = false;
   simulate::TrajectoryLayout trajectory_layout;  // used when keep_trajectories
   MuscleGroupsDefinition muscle_groups;  // empty: none stored
+  // One per configuration (configs order), or none: /posture is written only
+  // when every configuration's is known. Stores written before read none.
+  std::vector<ConfigPosture> postures;
 };
 
 // ---- What the stages produce (committed in batches) ----

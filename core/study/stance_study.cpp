@@ -105,6 +105,7 @@ StancePhysics::StancePhysics(const VariantSettings& variant, const model::Model&
       keep_trajectories_(variant.integration.record_trajectory),
       integration_(integration_settings_of(variant)) {
   const std::vector<double> nominal = rig::initial_posture(model, variant.posture.preset, variant.posture.overrides_deg_or_m);
+  specified_q_ = nominal;
 
   build_models(variant, model, muscle_models, nominal, {});
 
@@ -121,15 +122,24 @@ StancePhysics::StancePhysics(const VariantSettings& variant, const model::Model&
       options.foot_roll_coordinates = optimize::foot_roll_coordinates(stance, options.lean_coordinates);
     }
     if (variant.posture.optimise_posture) {
-      // method.md 2.2: hip angles chosen to minimise the joint torques; the knee as given.
+      // method.md 2.2: the angles the standing constraints leave free (hip flexion
+      // and adduction) chosen to minimise the joint torques; the knee as given; hip
+      // rotation keeps the feet's toe-out (docs/optimisation.md).
       const model::Model& stance = reference_->system().model();
       const rig::Anatomy& anatomy = reference_->settings().anatomy;
       optimize::PostureOptions posture;
       posture.equilibrium = options;
-      // Hip flexion only: with adduction and rotation free too, their torques are
-      // nearly flat and the optimum drifts to 53 deg of hip rotation, where no
-      // activation set holds the model (docs/optimisation.md).
       posture.groups.push_back(coordinates_named(stance, anatomy.hip_flexion, "hip flexion"));
+      posture.groups.push_back(coordinates_named(stance, anatomy.hip_adduction, "hip adduction"));
+      posture.foot_yaw_coordinates = coordinates_named(stance, anatomy.hip_rotation, "hip rotation");
+      // Usable as the study's posture only where the muscles hold it: the base level solves there.
+      const optimize::OptimisationSettings base_settings = level_settings(variant.coactivation).optimisation;
+      posture.holdable = [&](const std::vector<double>& q, std::string& why) {
+        const optimize::LevelSolution base = optimize::optimise_level(stance, optimize::stance_posture(*reference_, q),
+                                                                      std::vector<optimize::StiffnessTarget>{}, base_settings);
+        why = base.ok ? "" : (base.message.empty() ? base.status : base.message);
+        return base.ok;
+      };
       posture_optimisation_ = optimize::optimise_posture(*reference_, nominal, posture);
       if (!posture_optimisation_->converged)
         throw InputError({variant.source_file, 0, "model.optimise_posture"}, posture_optimisation_->message);
@@ -188,6 +198,23 @@ void StancePhysics::build_models(const VariantSettings& variant, const model::Mo
     *first = std::make_unique<simulate::StanceModel>(model, settings(kMuscleModels.front()));
   }
   reference_ = first->get();
+}
+
+StandingPosture StancePhysics::standing_posture() const {
+  StandingPosture p;
+  p.specified_q = specified_q_;
+  p.q = equilibrium_.q;
+  for (const model::Coordinate& c : reference_->system().model().coordinates)
+    p.units.push_back(c.motion == model::MotionType::Rotational ? "rad" : "m");
+  if (posture_optimisation_) {
+    const optimize::PostureOptimisation& po = *posture_optimisation_;
+    p.optimised = true;
+    p.objective_specified_Nm2 = po.nominal_objective_Nm2;
+    p.objective_Nm2 = po.objective_Nm2;
+    p.note = fmt::format("{} iterations; chosen: hip flexion{}", po.iterations, po.free_groups > 1 ? ", hip adduction" : "");
+    if (!po.note.empty()) p.note += "; " + po.note;
+  }
+  return p;
 }
 
 ResolvedLevel StancePhysics::level_settings(const CoactivationSettings& coactivation) const {
@@ -413,6 +440,9 @@ class StanceStudy final : public Study {
 
   const simulate::TrajectoryLayout& layout() const override { return layout_; }
   std::size_t variants_compiled() const override { return variants_.size(); }
+  std::optional<StandingPosture> posture(const std::string& config_id) const override {
+    return variants_[find(configs_, config_id, "configuration").variant]->standing_posture();
+  }
 
   LevelOutcome optimise(const Level& level) const override {
     count_optimisation();

@@ -86,13 +86,6 @@ results::MuscleGroupsDefinition muscle_groups_of(const plan::Plan& plan, const s
 
 }  // namespace
 
-results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan, const study::Study& physics,
-                                               const std::string& tool_version) {
-  results::StudyDefinition study = make_study_definition(spec, plan, physics.layout(), tool_version);
-  study.muscle_groups = muscle_groups_of(plan, physics, study.muscle_names, study.coordinate_names);
-  return study;
-}
-
 results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan,
                                                const simulate::TrajectoryLayout& layout, const std::string& tool_version) {
   results::StudyDefinition study;
@@ -110,6 +103,21 @@ results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, cons
   study.coordinate_names = layout.coordinate_names;
   study.keep_trajectories = spec.output.trajectories;
   study.trajectory_layout = stored_layout(layout);
+  return study;
+}
+
+results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan, const study::Study& physics,
+                                               const std::string& tool_version) {
+  results::StudyDefinition study = make_study_definition(spec, plan, physics.layout(), tool_version);
+  study.muscle_groups = muscle_groups_of(plan, physics, study.muscle_names, study.coordinate_names);
+  for (const plan::Config& config : plan.configs) {
+    std::optional<study::StandingPosture> p = physics.posture(config.config_id);
+    if (!p || p->q.size() != study.coordinate_names.size() || p->specified_q.size() != study.coordinate_names.size()) {
+      study.postures.clear();
+      break;
+    }
+    study.postures.push_back({p->specified_q, p->q, p->units, p->optimised, p->objective_specified_Nm2, p->objective_Nm2, p->note});
+  }
   return study;
 }
 

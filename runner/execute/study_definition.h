@@ -16,8 +16,10 @@ namespace stancesweep::execute {
 // unreadable model file is an InputError), and `tool_version`.
 results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan,
                                                const simulate::TrajectoryLayout& layout, const std::string& tool_version);
-// The same with the layout of `physics` and its muscle groups at each level's
-// posture (study::Study::muscle_grouping), so the store keeps them.
+// The same with the muscles and trajectory shape of `physics`, its muscle groups
+// at each level's posture (study::Study::muscle_grouping), and the standing
+// posture of every configuration beside the specified one (none when the
+// physics has no postures, as the dry study), so the store keeps them.
 results::StudyDefinition make_study_definition(const spec::SweepSpec& spec, const plan::Plan& plan, const study::Study& physics,
                                                const std::string& tool_version);
 
