@@ -217,6 +217,10 @@ void write_muscle_groups(StoreFile& file, const StoreContents& c) {
   h5::write_whole(arm.get(), H5T_NATIVE_DOUBLE, &g.min_moment_arm_m);
   for (const layout::Annotation& a : layout::muscle_group_annotations()) {
     h5::Handle object = a.path == layout::kMuscleGroupsGroup ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
+    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
+    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
+  }
+}
 
 // Small and written once: the values go in at creation, with their annotations.
 void write_posture(StoreFile& file, const StoreContents& c) {

@@ -287,10 +287,6 @@ void read_muscle_groups(StoreFile& file, StoreContents& c) {
   if (g.group_names.empty()) reject(file.path(), "/" + group + "/" + layout::kGroupNames, "lists no group");
 }
 
-// The layout is read from the datasets' shapes (and, for the samples table, the
-// group's max_samples), then every dataset is checked against it. A 2-D time
-// (tasks x samples) is the slots of format 3 and before; a 1-D one the samples table.
-
 // Absent from stores written before it (and from studies without postures).
 void read_posture(StoreFile& file, StoreContents& c) {
   const std::string group = layout::kPostureGroup;
@@ -324,7 +320,9 @@ void read_posture(StoreFile& file, StoreContents& c) {
   }
 }
 
-// The layout is read from the datasets' shapes, then every dataset is checked against it.
+// The layout is read from the datasets' shapes (and, for the samples table, the
+// group's max_samples), then every dataset is checked against it. A 2-D time
+// (tasks x samples) is the slots of format 3 and before; a 1-D one the samples table.
 void read_trajectory_layout(StoreFile& file, StoreContents& c) {
   std::string group = layout::kTrajectoriesGroup;
   c.keep_trajectories = h5::has_object(file.root(), group);
