@@ -53,6 +53,19 @@ StudyDefinition big_study() {
   return test::make_study(shape);
 }
 
+// A plan whose store is larger at creation than a half-committed small store
+// (about 64,000 tasks): a new store writes its plan columns at creation, not
+// the results or trajectories.
+StudyDefinition many_tasks_study() {
+  test::StudyShape shape;
+  shape.knee_targets_Nm_per_rad.clear();
+  for (int k = 150; k <= 900; k += 50) shape.knee_targets_Nm_per_rad.push_back(k);
+  shape.displacements_m.clear();
+  for (int i = -1000; i <= 1000; ++i) shape.displacements_m.push_back(0.001 * i);
+  shape.max_samples = 6;
+  return test::make_study(shape);
+}
+
 std::string error_of(auto&& action) {
   try {
     action();
@@ -125,7 +138,7 @@ TEST(StoreFileSystem, AFileSizeLimitFailsCreationAndCommitsCleanly) {
     ::signal(SIGXFSZ, SIG_IGN);  // over-limit writes then fail with EFBIG instead of killing the process
     rlimit rl{limit, limit};
     ::setrlimit(RLIMIT_FSIZE, &rl);
-    std::string create_error = error_of([&] { Store::create(dir + "/big.h5", big_study()); });
+    std::string create_error = error_of([&] { Store::create(dir + "/big.h5", many_tasks_study()); });
     bool ok = create_error.find("File too large") != std::string::npos;
     std::string commit_error = "(no error)";
     try {

@@ -52,6 +52,7 @@ TEST(PostureTable, TheStoreKeepsEachConfigurationsPostureAndTheReportShowsItBesi
   StudyDefinition& d = study.definition;
   if (d.coordinate_names.empty())  // the synthetic study keeps no coordinates without trajectories
     d.coordinate_names = {"pelvis_tilt", "pelvis_ty", "hip_flexion_r", "knee_angle_r", "mtp_angle_r"};
+  d.muscle_groups = {};  // made for the synthetic study's own coordinates, not these
   for (const ConfigDefinition& c : d.configs) d.postures.push_back(posture_for(d.coordinate_names, c.muscle_model == "srs"));
   const std::string path = folder + "/posture.h5";
   Store::create(path, d).close();
