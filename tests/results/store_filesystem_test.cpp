@@ -43,26 +43,15 @@ bool remount_read_only(const std::string& dir) { return ::mount(nullptr, dir.c_s
 std::size_t files_in(const std::string& dir) { return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), {})); }
 
 // 17 levels x 2 models x 21 displacements with 226-sample trajectories: ~10 MB.
-StudyDefinition big_study() {
+// Base and 16 knee levels x 2 muscle models x displacements -reach..reach in
+// `step`: by default the thesis protocol's 714 tasks.
+StudyDefinition big_study(int steps = 10, double step_m = 0.05, int max_samples = 226) {
   test::StudyShape shape;
   shape.knee_targets_Nm_per_rad.clear();
   for (int k = 150; k <= 900; k += 50) shape.knee_targets_Nm_per_rad.push_back(k);
   shape.displacements_m.clear();
-  for (int i = -10; i <= 10; ++i) shape.displacements_m.push_back(0.05 * i);
-  shape.max_samples = 226;
-  return test::make_study(shape);
-}
-
-// A plan whose store is larger at creation than a half-committed small store
-// (about 64,000 tasks): a new store writes its plan columns at creation, not
-// the results or trajectories.
-StudyDefinition many_tasks_study() {
-  test::StudyShape shape;
-  shape.knee_targets_Nm_per_rad.clear();
-  for (int k = 150; k <= 900; k += 50) shape.knee_targets_Nm_per_rad.push_back(k);
-  shape.displacements_m.clear();
-  for (int i = -1000; i <= 1000; ++i) shape.displacements_m.push_back(0.001 * i);
-  shape.max_samples = 6;
+  for (int i = -steps; i <= steps; ++i) shape.displacements_m.push_back(step_m * i);
+  shape.max_samples = max_samples;
   return test::make_study(shape);
 }
 
@@ -138,7 +127,9 @@ TEST(StoreFileSystem, AFileSizeLimitFailsCreationAndCommitsCleanly) {
     ::signal(SIGXFSZ, SIG_IGN);  // over-limit writes then fail with EFBIG instead of killing the process
     rlimit rl{limit, limit};
     ::setrlimit(RLIMIT_FSIZE, &rl);
-    std::string create_error = error_of([&] { Store::create(dir + "/big.h5", many_tasks_study()); });
+    // About 68,000 tasks: a new store writes its plan columns at creation, not the results or
+    // trajectories, so its size at creation is set by the plan.
+    std::string create_error = error_of([&] { Store::create(dir + "/big.h5", big_study(1000, 0.001, 6)); });
     bool ok = create_error.find("File too large") != std::string::npos;
     std::string commit_error = "(no error)";
     try {

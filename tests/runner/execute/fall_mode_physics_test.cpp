@@ -9,32 +9,17 @@
 #include <iostream>
 
 #include "core/simulate/fall_mode.h"
-#include "runner/spec/spec_reader.h"
-#include "core/study/stance_study.h"
-#include "runner/study_settings.h"
-#include "tests/support/test_paths.h"
+#include "tests/runner/execute/quick_physics.h"
 
 namespace stancesweep::test {
 namespace {
 
 using study::LevelOutcome;
-using study::StancePhysics;
 using study::TaskOutcome;
 
-const std::atomic<bool> kNotCancelled{false};
-
-struct Study {
-  explicit Study(const std::vector<std::string>& overrides)
-      : spec(spec::read_spec_file(source_path("examples/quick.toml"), overrides)),
-        plan(plan::make_plan(spec)),
-        physics(runner::variant_settings(spec), runner::study_model(spec), runner::muscle_models_used(plan)),
-        base(physics.optimise(*plan::find_level(plan, "base"))) {}
-  TaskOutcome simulate(const char* config, double d) const {
-    return physics.simulate(*plan::find_config(plan, config), base, d, kNotCancelled);
-  }
-  spec::SweepSpec spec;
-  plan::Plan plan;
-  StancePhysics physics;
+struct Study : QuickPhysics {
+  explicit Study(const std::vector<std::string>& overrides) : QuickPhysics(overrides), base(optimise("base")) {}
+  TaskOutcome simulate(const char* id, double d) const { return physics.simulate(config(id), base, d, kNotCancelled); }
   LevelOutcome base;
 };
 

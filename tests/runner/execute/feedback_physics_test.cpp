@@ -12,10 +12,7 @@
 #include <thread>
 
 #include "core/simulate/perturbation.h"
-#include "runner/spec/spec_reader.h"
-#include "core/study/stance_study.h"
-#include "runner/study_settings.h"
-#include "tests/support/test_paths.h"
+#include "tests/runner/execute/quick_physics.h"
 
 namespace stancesweep::test {
 namespace {
@@ -116,19 +113,11 @@ namespace {
 
 using study::StancePhysics;
 
-struct Physics {
-  explicit Physics(std::vector<std::string> overrides) : spec(read(std::move(overrides))), plan(plan::make_plan(spec)),
-                                                         physics(runner::variant_settings(spec), runner::study_model(spec), runner::muscle_models_used(plan)),
-                                                         level(physics.optimise(plan.levels.at(0))) {}
-  static spec::SweepSpec read(std::vector<std::string> overrides) {
-    for (const char* o : {"muscles.models=[\"hill\"]", "coactivation.levels_Nm_per_rad=[300]", "coactivation.include_base=false",
-                          "simulation.t_end_s=0.6"})
-      overrides.push_back(o);
-    return spec::read_spec_file(source_path("examples/quick.toml"), overrides);
-  }
-  spec::SweepSpec spec;
-  plan::Plan plan;
-  StancePhysics physics;
+struct Physics : QuickPhysics {
+  explicit Physics(std::vector<std::string> overrides)
+      : QuickPhysics(followed_by(std::move(overrides), {"muscles.models=[\"hill\"]", "coactivation.levels_Nm_per_rad=[300]",
+                                                          "coactivation.include_base=false", "simulation.t_end_s=0.6"})),
+        level(physics.optimise(plan.levels.at(0))) {}
   study::LevelOutcome level;
 
   const simulate::StanceModel& model() const { return *physics.stance_model(spec::MuscleModel::Hill); }

@@ -11,10 +11,7 @@
 #include <iostream>
 
 #include "core/simulate/perturbation.h"
-#include "core/study/stance_study.h"
-#include "runner/spec/spec_reader.h"
-#include "runner/study_settings.h"
-#include "tests/support/test_paths.h"
+#include "tests/runner/execute/quick_physics.h"
 
 namespace stancesweep::test {
 namespace {
@@ -22,22 +19,13 @@ namespace {
 using spec::MuscleModel;
 using study::StancePhysics;
 
-const std::atomic<bool> kNotCancelled{false};
-
-struct Base {
-  explicit Base(std::vector<std::string> overrides) : spec(read(std::move(overrides))), plan(plan::make_plan(spec)),
-      physics(runner::variant_settings(spec), runner::study_model(spec), runner::muscle_models_used(plan)),
-      level(physics.optimise(*plan::find_level(plan, "base"))) {}
-  static spec::SweepSpec read(std::vector<std::string> overrides) {
-    for (const char* o : {"muscles.models=[\"hill\", \"hill-srs\"]", "coactivation.levels_Nm_per_rad=[300]", "simulation.t_end_s=1.0"})
-      overrides.push_back(o);
-    return spec::read_spec_file(source_path("examples/quick.toml"), overrides);
-  }
-  spec::SweepSpec spec;
-  plan::Plan plan;
-  StancePhysics physics;
+// The base level of hill and hill-srs, simulated for 1 s.
+struct Base : QuickPhysics {
+  explicit Base(std::vector<std::string> overrides)
+      : QuickPhysics(followed_by(std::move(overrides), {"muscles.models=[\"hill\", \"hill-srs\"]", "coactivation.levels_Nm_per_rad=[300]",
+                                                          "simulation.t_end_s=1.0"})),
+        level(optimise("base")) {}
   study::LevelOutcome level;
-  const plan::Config& config(const char* id) const { return *plan::find_config(plan, id); }
 };
 
 const Base& base() {
