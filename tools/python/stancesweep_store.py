@@ -24,8 +24,8 @@ FORMAT_NAME = "stancesweep-results"
 # way), the study's texts one-element datasets where earlier versions have
 # scalars (_text_dataset reads both).
 # 4: trajectories as one table of samples with per-task sample_offset and
-# sample_count (before: one padded slot per task); trajectory() reads both.
-#    The tasks' result columns and the excursions allocated chunk by chunk by the
+# sample_count (before: one padded slot per task); trajectory() reads both. The
+# tasks' result columns and the excursions allocated chunk by chunk by the
 # commits (h5py reads an unwritten chunk as the fill value), the tasks' plan
 # texts as wide as their longest value.
 SUPPORTED_FORMAT_VERSIONS = (1, 2, 3, 4)
