@@ -199,6 +199,16 @@ void write_level_diagnostics(StoreFile& file, const StoreContents& c) {
     h5::create_dataset(group.get(), std::string(m.name), H5T_IEEE_F64LE, {c.levels.rows(), c.diagnostic_columns(m)}, &nan);
 }
 
+// Units and a description on each annotated group and dataset. Every group is at
+// the root; everything deeper is a dataset.
+void write_annotations(StoreFile& file, const std::vector<layout::Annotation>& annotations) {
+  for (const layout::Annotation& a : annotations) {
+    h5::Handle object = a.path.find('/') == std::string::npos ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
+    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
+    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
+  }
+}
+
 // Written once, complete: the groups are part of what the study is.
 void write_muscle_groups(StoreFile& file, const StoreContents& c) {
   const MuscleGroupsDefinition& g = c.muscle_groups;
@@ -215,11 +225,7 @@ void write_muscle_groups(StoreFile& file, const StoreContents& c) {
   if (!g.posture_q.empty()) h5::write_whole(posture.get(), H5T_NATIVE_DOUBLE, g.posture_q.data());
   h5::Handle arm = h5::create_dataset(group.get(), layout::kMinMomentArm, H5T_IEEE_F64LE, {1}, &nan);
   h5::write_whole(arm.get(), H5T_NATIVE_DOUBLE, &g.min_moment_arm_m);
-  for (const layout::Annotation& a : layout::muscle_group_annotations()) {
-    h5::Handle object = a.path == layout::kMuscleGroupsGroup ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
-    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
-    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
-  }
+  write_annotations(file, layout::muscle_group_annotations());
 }
 
 // Small and written once: the values go in at creation, with their annotations.
@@ -262,11 +268,7 @@ void write_posture(StoreFile& file, const StoreContents& c) {
   h5::Handle flags = h5::create_dataset(group.get(), layout::kPostureOptimised, H5T_STD_U8LE, {rows}, &no);
   h5::write_whole(flags.get(), H5T_NATIVE_UINT8, optimised.data());
   create_name_list(group.get(), layout::kPostureNote, notes);
-  for (const layout::Annotation& a : layout::posture_annotations()) {
-    h5::Handle object = a.path.find('/') == std::string::npos ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
-    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
-    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
-  }
+  write_annotations(file, layout::posture_annotations());
 }
 
 // Per task its sample_count and sample_offset; the samples table starts with
@@ -291,12 +293,7 @@ void write_trajectory_structure(StoreFile& file, const StoreContents& c) {
 
 // Units and a description on every group and dataset, so the file explains itself (h5dump -A, h5py .attrs, MATLAB h5readatt).
 void annotate(StoreFile& file, const StoreContents& c) {
-  for (const layout::Annotation& a : layout::annotations(c.keep_trajectories, c.trajectory_layout)) {
-    // Every group is at the root; everything deeper is a dataset.
-    h5::Handle object = a.path.find('/') == std::string::npos ? h5::open_group(file.root(), a.path) : h5::open_dataset(file.root(), a.path);
-    h5::write_text_attribute(object.get(), layout::kUnitsAttribute, std::string(a.unit));
-    h5::write_text_attribute(object.get(), layout::kDescriptionAttribute, std::string(a.description));
-  }
+  write_annotations(file, layout::annotations(c.keep_trajectories, c.trajectory_layout));
 }
 
 }  // namespace
