@@ -15,3 +15,8 @@ target_compile_definitions(scheduler_bench PRIVATE STANCESWEEP_SOURCE_DIR="${PRO
 add_executable(simulation_bench simulation_bench.cpp)
 target_link_libraries(simulation_bench PRIVATE ss_optimize ss_simulate fmt::fmt)
 target_compile_definitions(simulation_bench PRIVATE STANCESWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The refinement rule replayed on recorded S(D) profiles: simulations asked for, their recorded
+# cost and the refined overall stability's error (docs/performance.md): build/tools/bench/refinement_replay
+add_executable(refinement_replay refinement_replay.cpp)
+target_link_libraries(refinement_replay PRIVATE ss_refine fmt::fmt)

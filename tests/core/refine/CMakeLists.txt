@@ -1,2 +1,3 @@
 ss_add_test(test_core_displacement_refinement SOURCES displacement_refinement_test.cpp LIBS ss_refine)
 ss_add_test(test_core_overall_stability SOURCES overall_stability_test.cpp LIBS ss_refine)
+ss_add_test(test_core_recorded_profile SOURCES recorded_profile_test.cpp LIBS ss_refine)
