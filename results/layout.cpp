@@ -143,6 +143,11 @@ std::vector<ColumnSpec> overall_columns() {
           added(real("fall_margin_forward_m", R::Derived, "m", "smallest forward |D| that falls during the move (refinement; NaN without)")),
           added(real("fall_margin_backward_m", R::Derived, "m", "smallest backward |D| that falls during the move (refinement; NaN without)")),
           added(real("overall_stability_refined", R::Derived, "m", "area under S(D) over grid and refinement points (NaN without refinement)")),
+          added(real("standing_margin_forward_upper_m", R::Derived, "m", "the bracket's other end: the next forward |D| beyond the standing margin, seen falling (+inf: none)")),
+          added(real("standing_margin_backward_upper_m", R::Derived, "m", "the bracket's other end: the next backward |D| beyond the standing margin, seen falling (+inf: none)")),
+          added(real("fall_margin_forward_lower_m", R::Derived, "m", "the bracket's other end: the forward |D| sampled before the fall margin, seen not falling during the move")),
+          added(real("fall_margin_backward_lower_m", R::Derived, "m", "the bracket's other end: the backward |D| sampled before the fall margin, seen not falling during the move")),
+          added(real("overall_stability_refined_error_m", R::Derived, "m", "estimated error of overall_stability_refined (docs/method.md, Where refinement samples)")),
           added(integer("refinement_simulations", R::Derived, "simulations the refinement added to this configuration")),
           added(integer("nonzero_grid_points", R::Derived, "displacements of the user's grid with S > 0"))};
   add_joint_target_columns(c);

@@ -132,8 +132,11 @@ std::vector<OverallRecord> Store::overall() const {
                        {t.doubles("overall_stability")[row], t.doubles("overall_stability_forward")[row],
                         t.doubles("overall_stability_backward")[row], t.doubles("overall_stability_normalized")[row]},
                        {t.doubles("standing_margin_forward_m")[row], t.doubles("standing_margin_backward_m")[row],
-                        t.doubles("fall_margin_forward_m")[row], t.doubles("fall_margin_backward_m")[row]},
+                        t.doubles("fall_margin_forward_m")[row], t.doubles("fall_margin_backward_m")[row],
+                        t.doubles("standing_margin_forward_upper_m")[row], t.doubles("standing_margin_backward_upper_m")[row],
+                        t.doubles("fall_margin_forward_lower_m")[row], t.doubles("fall_margin_backward_lower_m")[row]},
                        t.doubles("overall_stability_refined")[row],
+                       t.doubles("overall_stability_refined_error_m")[row],
                        t.ints("refinement_simulations")[row],
                        t.ints("nonzero_grid_points")[row]});
   return records;

@@ -505,6 +505,11 @@ std::vector<std::size_t> refresh_overall(StoreContents& c, const std::vector<std
     put("fall_margin_forward_m", r.forward.fall.value_m);
     put("fall_margin_backward_m", r.backward.fall.value_m);
     put("overall_stability_refined", r.overall_m);
+    put("standing_margin_forward_upper_m", r.forward.standing.upper_m);
+    put("standing_margin_backward_upper_m", r.backward.standing.upper_m);
+    put("fall_margin_forward_lower_m", r.forward.fall.lower_m);
+    put("fall_margin_backward_lower_m", r.backward.fall.lower_m);
+    put("overall_stability_refined_error_m", r.error_estimate_m);
     count("refinement_simulations", added);
     count("nonzero_grid_points", nonzero);
     if (differs) changed.push_back(row);

@@ -161,18 +161,25 @@ struct TaskRecord {
 };
 
 // Per direction, from every task of a configuration (grid and refinement; docs/method.md).
+// Each margin is one end of a bracket between two sampled |D| that holds the true margin:
+// [standing_*_m, standing_*_upper_m] and [fall_*_lower_m, fall_*_m].
 struct StabilityMargins {
   double standing_forward_m = kNotANumber;   // largest |D| seen standing, outwards from D = 0
   double standing_backward_m = kNotANumber;
   double fall_forward_m = kNotANumber;       // smallest |D| seen falling during the move
   double fall_backward_m = kNotANumber;
+  double standing_forward_upper_m = kNotANumber;  // the next sampled |D|, seen falling (+inf: none)
+  double standing_backward_upper_m = kNotANumber;
+  double fall_forward_lower_m = kNotANumber;      // the sampled |D| before, seen not falling during the move
+  double fall_backward_lower_m = kNotANumber;
 };
 
 struct OverallRecord {
   std::string config_id;
   OverallStability stability;  // over the user's grid; NaN unless every task of the configuration is done
   StabilityMargins margins;    // NaN unless every task of the configuration is done
-  double refined_m = kNotANumber;  // trapezoid rule over every task, grid and refinement
+  double refined_m = kNotANumber;        // the refinement's rule over every task, grid and refinement
+  double refined_error_m = kNotANumber;  // its estimated error
   std::int64_t refinement_simulations = 0;  // tasks the refinement added
   std::int64_t nonzero_grid_points = 0;     // grid tasks done with S > 0
 };

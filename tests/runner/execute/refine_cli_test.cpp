@@ -107,7 +107,18 @@ TEST(RefinedSweep, MarginsAndRefinedOverallStabilityMatchTheClosedForm) {
     EXPECT_NEAR(o.margins.fall_forward_m, profile::kForward.fall_margin_m, kMarginTolerance_m);
     EXPECT_GE(o.margins.fall_forward_m, profile::kForward.fall_margin_m);
     EXPECT_NEAR(o.margins.fall_backward_m, profile::kBackward.fall_margin_m, kMarginTolerance_m);
+    // The brackets' other ends: the exact margin lies inside, within the tolerance of both ends.
+    EXPECT_GE(o.margins.standing_forward_upper_m, profile::kForward.standing_margin_m);
+    EXPECT_LE(o.margins.standing_forward_upper_m - o.margins.standing_forward_m, kMarginTolerance_m);
+    EXPECT_GE(o.margins.standing_backward_upper_m, profile::kBackward.standing_margin_m);
+    EXPECT_LE(o.margins.standing_backward_upper_m - o.margins.standing_backward_m, kMarginTolerance_m);
+    EXPECT_LE(o.margins.fall_forward_lower_m, profile::kForward.fall_margin_m);
+    EXPECT_LE(o.margins.fall_forward_m - o.margins.fall_forward_lower_m, kMarginTolerance_m);
+    EXPECT_LE(o.margins.fall_backward_lower_m, profile::kBackward.fall_margin_m);
+    EXPECT_LE(o.margins.fall_backward_m - o.margins.fall_backward_lower_m, kMarginTolerance_m);
     EXPECT_NEAR(o.refined_m, exact, kOsTolerance_m);
+    EXPECT_LE(o.refined_error_m, kOsTolerance_m);
+    EXPECT_GE(o.refined_error_m, 0.0);
     // The grid OS is the trapezoid over the user's grid alone, bit for bit.
     EXPECT_EQ(o.stability.area_m, grid.area_m);
     EXPECT_EQ(o.nonzero_grid_points, static_cast<std::int64_t>(nonzero));
