@@ -54,19 +54,6 @@ DirectionMargins margins_of(const std::vector<Sample>& d) {
   return m;
 }
 
-// Second divided difference of T over three samples, with T taken as a function of x(D): T''/2
-// in that variable between them.
-template <class X>
-double second_difference(const Sample& a, const Sample& b, const Sample& c, X x) {
-  double xa = x(a), xb = x(b), xc = x(c);
-  double ab = (b.time_to_fall_s - a.time_to_fall_s) / (xb - xa);
-  double bc = (c.time_to_fall_s - b.time_to_fall_s) / (xc - xb);
-  return (bc - ab) / (xc - xa);
-}
-
-double linear_x(const Sample& s) { return s.displacement_m; }
-double log_x(const Sample& s) { return std::log(std::abs(s.displacement_m)); }
-
 // The integral of S over one interval between two samples and its estimated error.
 struct Piece {
   double integral_m = 0.0;
@@ -82,59 +69,144 @@ double steepest_slope(double t1, double t2) {
   return std::max(slope(t1), slope(t2));
 }
 
-// The integral over [a, b] of S(T(D)) with T interpolated linearly in D, or in ln |D| (a and b
-// on one side of D = 0), by 5-point Gauss-Legendre: S(T) is smooth where both ends fall after
-// the move, and the interpolation's error is what the estimate bounds.
-double integral_of_interpolated(const Sample& a, const Sample& b, bool logarithmic) {
-  static constexpr double kNodes[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
-  static constexpr double kWeights[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891, 0.2369268850561891};
-  double w = b.displacement_m - a.displacement_m, sum = 0.0;
-  for (int k = 0; k < 5; ++k) {
-    double d = a.displacement_m + 0.5 * w * (1.0 + kNodes[k]);
-    double f = logarithmic ? std::log(d / a.displacement_m) / std::log(b.displacement_m / a.displacement_m) : (d - a.displacement_m) / w;
-    sum += kWeights[k] * simulate::stability_index(a.time_to_fall_s + f * (b.time_to_fall_s - a.time_to_fall_s));
-  }
-  return 0.5 * w * sum;
+// The variable T is interpolated in: ln |D| for a run of samples on one side of D = 0 (near
+// D = 0 a real model's T follows ln |D|, the slow escape above the standing margin), D otherwise.
+double position(const Sample& s, bool logarithmic) { return logarithmic ? std::log(std::abs(s.displacement_m)) : s.displacement_m; }
+
+// The cubic Hermite interpolant of T between (x0, t0) and (x1, t1) with end slopes m0 and m1, at x.
+double hermite(double x0, double x1, double t0, double t1, double m0, double m1, double x) {
+  double h = x1 - x0, u = (x - x0) / h, u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * t0 + (u3 - 2 * u2 + u) * h * m0 + (-2 * u3 + 3 * u2) * t1 + (u3 - u2) * h * m1;
 }
 
-// Over [s[i], s[i+1]] (docs/method.md): zero error between two samples that stand (S = 1) or fall
-// during the move (S = 0), the trapezoid with the bound for a monotone S in between, w |dS| / 2,
-// where the outcome changes. Between two falls after the move the time to fall is interpolated
-// (S follows from it), linearly in D or, on one side of D = 0, linearly in ln |D|, whichever
-// estimates the smaller error: near D = 0 a real model's T follows ln |D| (the slow escape above
-// the standing margin), a corner a rule in D resolves only with points every few millimetres,
-// and S = 1 - exp(-T^2) bends where T nears zero although T itself runs straight. The estimate
-// is the interpolation's error from the curvature of T that a neighbouring third such sample
-// shows, times the steepest dS/dT: in D, max|S'| w^3 |T''| / 12; in u = ln |D|, max|S'|
-// |D|max du^3 |T_uu| / 12; the monotone bound while there is no third sample.
-Piece interval_piece(const std::vector<Sample>& s, std::size_t i) {
-  const Sample &a = s[i], &b = s[i + 1];
-  Outcome oa = outcome_of(a), ob = outcome_of(b);
-  double w = b.displacement_m - a.displacement_m;
-  Piece trapezoid{0.5 * w * (a.stability_index + b.stability_index), 0.5 * w * std::abs(b.stability_index - a.stability_index)};
-  if (oa != ob) return trapezoid;
-  if (oa != Outcome::FallsAfterMove) return {trapezoid.integral_m, 0.0};
-  auto falls_after = [&](std::size_t k) { return outcome_of(s[k]) == Outcome::FallsAfterMove; };
-  auto one_side = [&](std::size_t from, std::size_t to) {
-    return (s[from].displacement_m > 0 && s[to].displacement_m > 0) || (s[from].displacement_m < 0 && s[to].displacement_m < 0);
-  };
-  double linear = -1.0, logarithmic = one_side(i, i + 1) ? -1.0 : INFINITY;
-  auto curvature = [&](std::size_t k) {
-    linear = std::max(linear, std::abs(second_difference(s[k], s[k + 1], s[k + 2], linear_x)));
-    logarithmic = one_side(k, k + 2) ? std::max(logarithmic, std::abs(second_difference(s[k], s[k + 1], s[k + 2], log_x))) : INFINITY;
-  };
-  if (i > 0 && falls_after(i - 1)) curvature(i - 1);
-  if (i + 2 < s.size() && falls_after(i + 2)) curvature(i);
-  if (linear < 0) return trapezoid;
-  double slope = steepest_slope(a.time_to_fall_s, b.time_to_fall_s);
-  Piece best{integral_of_interpolated(a, b, false), slope * w * w * w * linear / 6.0};
-  if (std::isfinite(logarithmic)) {
-    double du = std::abs(std::log(b.displacement_m / a.displacement_m));
-    double x_hi = std::max(std::abs(a.displacement_m), std::abs(b.displacement_m));
-    double error = slope * x_hi * du * du * du * logarithmic / 6.0;
-    if (error < best.error_m) best = {integral_of_interpolated(a, b, true), error};
+// Slopes dT/dx at nodes x (ascending, at least three) that keep the cubic Hermite interpolant
+// monotone between monotone samples (Fritsch and Butland's weighted harmonic mean of the
+// neighbouring secants, zero where they differ in sign; at the ends the parabola through the end
+// three nodes, limited as Fritsch and Carlson limit it): T has no wiggle the samples do not show.
+std::vector<double> monotone_slopes(std::span<const double> x, std::span<const double> t) {
+  const std::size_t n = x.size();
+  std::vector<double> h(n - 1), delta(n - 1), m(n);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    h[k] = x[k + 1] - x[k];
+    delta[k] = (t[k + 1] - t[k]) / h[k];
   }
-  return best;
+  auto end = [](double h0, double h1, double d0, double d1) {
+    double s = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (s * d0 <= 0) return 0.0;
+    if (d0 * d1 < 0 && std::abs(s) > 3 * std::abs(d0)) return 3 * d0;
+    return s;
+  };
+  m[0] = end(h[0], h[1], delta[0], delta[1]);
+  m[n - 1] = end(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    if (delta[k - 1] * delta[k] <= 0) continue;
+    double w1 = 2 * h[k] + h[k - 1], w2 = h[k] + 2 * h[k - 1];
+    m[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+  }
+  return m;
+}
+
+// The interpolant through nodes x, t (ascending; linear through two) at x_q, extrapolating
+// linearly from the nearest two nodes outside them.
+double interpolate(std::span<const double> x, std::span<const double> t, double xq) {
+  const std::size_t n = x.size();
+  auto linear = [&](std::size_t a) { return t[a] + (t[a + 1] - t[a]) / (x[a + 1] - x[a]) * (xq - x[a]); };
+  if (xq <= x[0]) return linear(0);
+  if (xq >= x[n - 1]) return linear(n - 2);
+  if (n == 2) return linear(0);
+  std::size_t k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), xq) - x.begin()) - 1;
+  std::vector<double> m = monotone_slopes(x, t);
+  return hermite(x[k], x[k + 1], t[k], t[k + 1], m[k], m[k + 1], xq);
+}
+
+// The integral over one interval (in |D|, m) of S(T) with T the cubic Hermite interpolant in x
+// between the samples a and b (slopes m0, m1 in x), by 4 panels of 5-point Gauss-Legendre in x
+// with the Jacobian d|D|/dx: the integrand is smooth in x, the rule's error far below any tolerance.
+double integral_of_cubic(const Sample& a, const Sample& b, double m0, double m1, bool logarithmic) {
+  static constexpr double kNodes[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
+  static constexpr double kWeights[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891, 0.2369268850561891};
+  constexpr int kPanels = 4;
+  const double x0 = position(a, logarithmic), x1 = position(b, logarithmic), panel = (x1 - x0) / kPanels;
+  double sum = 0.0;
+  for (int p = 0; p < kPanels; ++p)
+    for (int k = 0; k < 5; ++k) {
+      double x = x0 + panel * (p + 0.5 * (1.0 + kNodes[k]));
+      double jacobian = logarithmic ? std::exp(x) : 1.0;
+      sum += kWeights[k] * jacobian * simulate::stability_index(hermite(x0, x1, a.time_to_fall_s, b.time_to_fall_s, m0, m1, x));
+    }
+  return std::abs(0.5 * panel * sum);
+}
+
+// What the estimate takes of the leave-one-out miss (below), calibrated on the recorded gait2354
+// profiles (tests/core/refine/recorded_profile_test.cpp, docs/performance.md): there the refined
+// overall stability ends 3 to 8 times closer to the profile's integral than the estimate says.
+constexpr double kMissShare = 0.25;
+
+// The pieces of a run s[first..last] of neighbouring samples that all fall after the move
+// (docs/method.md). T is interpolated by the monotone cubic in x through the run's samples. The
+// error estimate of an interval is kMissShare w max|dS/dT| miss, with miss the larger of its
+// ends' leave-one-out misses: how far a sample's T lies from the interpolant through the run's
+// other samples, i.e. how much that sample changed the interpolant, a change further samples
+// would make again where T is not yet resolved (a kink, a steep step, a wide interval) and not
+// where it is. A run of two samples has no third to check against: the trapezoid, with the bound
+// for a monotone S, w |dS| / 2 (so a grid without refinement keeps the trapezoid's value there).
+void run_pieces(const std::vector<Sample>& s, std::size_t first, std::size_t last, std::vector<Piece>& out) {
+  const bool logarithmic = (s[first].displacement_m > 0 && s[last].displacement_m > 0) ||
+                           (s[first].displacement_m < 0 && s[last].displacement_m < 0);
+  const bool reversed = logarithmic && s[first].displacement_m < 0;  // ln |D| falls as D rises
+  std::vector<double> x, t;
+  for (std::size_t k = first; k <= last; ++k) {
+    x.push_back(position(s[k], logarithmic));
+    t.push_back(s[k].time_to_fall_s);
+  }
+  if (reversed) {
+    std::reverse(x.begin(), x.end());
+    std::reverse(t.begin(), t.end());
+  }
+  const std::size_t n = x.size();
+  if (n == 2) {
+    const Sample &a = s[first], &b = s[last];
+    out[first].error_m = 0.5 * (b.displacement_m - a.displacement_m) * std::abs(b.stability_index - a.stability_index);
+    return;
+  }
+  std::vector<double> m = monotone_slopes(x, t), miss(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<double> xr, tr;
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != k) {
+        xr.push_back(x[j]);
+        tr.push_back(t[j]);
+      }
+    miss[k] = std::abs(t[k] - interpolate(xr, tr, x[k]));
+  }
+  for (std::size_t i = first; i < last; ++i) {
+    std::size_t ka = reversed ? last - i : i - first, kb = reversed ? ka - 1 : ka + 1;  // the nodes of s[i], s[i + 1]
+    const Sample &a = s[i], &b = s[i + 1];
+    double w = b.displacement_m - a.displacement_m;
+    out[i] = {integral_of_cubic(a, b, m[ka], m[kb], logarithmic),
+              kMissShare * w * steepest_slope(a.time_to_fall_s, b.time_to_fall_s) * std::max(miss[ka], miss[kb])};
+  }
+}
+
+// Over each interval [s[i], s[i+1]] (docs/method.md): zero error between two samples that stand
+// (S = 1) or fall during the move (S = 0), the trapezoid with the bound for a monotone S,
+// w |dS| / 2, where the outcome changes, and between falls after the move the runs' cubics.
+std::vector<Piece> pieces_of(const std::vector<Sample>& s) {
+  std::vector<Piece> out(s.empty() ? 0 : s.size() - 1);
+  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
+    const Sample &a = s[i], &b = s[i + 1];
+    double w = b.displacement_m - a.displacement_m;
+    out[i] = {0.5 * w * (a.stability_index + b.stability_index),
+              outcome_of(a) == outcome_of(b) ? 0.0 : 0.5 * w * std::abs(b.stability_index - a.stability_index)};
+  }
+  auto falls_after = [&](std::size_t k) { return outcome_of(s[k]) == Outcome::FallsAfterMove; };
+  for (std::size_t i = 0; i < s.size();) {
+    std::size_t j = i;
+    while (falls_after(i) && j + 1 < s.size() && falls_after(j + 1)) ++j;
+    if (j > i) run_pieces(s, i, j, out);
+    i = j + 1;
+  }
+  return out;
 }
 
 bool refinable(const Margin& m) { return std::isfinite(m.lower_m) && std::isfinite(m.upper_m); }
@@ -232,8 +304,7 @@ Assessment assess(std::span<const Sample> samples) {
   a.forward = margins_of(direction(s, true));
   a.backward = margins_of(direction(s, false));
   a.overall_m = a.error_estimate_m = 0.0;
-  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
-    Piece p = interval_piece(s, i);
+  for (const Piece& p : pieces_of(s)) {
     a.overall_m += p.integral_m;
     a.error_estimate_m += p.error_m;
   }
@@ -277,7 +348,8 @@ std::vector<double> next_displacements(std::span<const Sample> samples, std::spa
     // The largest errors first (ties from the left) until what is left is within the tolerance;
     // an interval a margin's points already split this round is not split again.
     std::vector<std::pair<double, std::size_t>> errors;
-    for (std::size_t i = 0; i + 1 < s.size(); ++i) errors.emplace_back(interval_piece(s, i).error_m, i);
+    std::vector<Piece> pieces = pieces_of(s);
+    for (std::size_t i = 0; i < pieces.size(); ++i) errors.emplace_back(pieces[i].error_m, i);
     std::stable_sort(errors.begin(), errors.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     double left = a.error_estimate_m;
     for (const auto& [error, i] : errors) {

@@ -6,8 +6,9 @@
 // margin (largest |D| that still stands the full t_end, counting outwards from
 // D = 0) and the fall-during-move margin (smallest |D| whose T <= 0), each as a
 // bracket between two sampled displacements, and the overall stability over every
-// sample (the time to fall interpolated between falls after the move, linearly in
-// D or in ln |D|) with an estimate of its remaining error.
+// sample (the time to fall interpolated between falls after the move by a
+// monotone cubic in ln |D|) with an estimate of its remaining error: how much the
+// samples, each left out in turn, change the interpolant.
 // next_displacements() says where to simulate next so that both brackets shrink
 // below margin_tolerance_m and the error estimate below os_tolerance_m.
 // Everything is a function of the samples alone (no order, no history), and new

@@ -156,10 +156,9 @@ TEST(Refinement, AnEscapeLawStandingMarginAndAContinuousFallAreBracketedInFewSim
 
 // The same gait2354-shaped profile with the default tolerances: between the standing margin and
 // about 0.1 m, S follows T's logarithm of |D|, a corner at D = 0 that the trapezoid rule in D
-// resolves only with points every few millimetres. With T interpolated linearly in ln |D| where
-// that estimates a smaller error, the refined overall stability reaches 1e-4 m (the tolerance it
-// promises) of the exact integral (a midpoint sum of 2,000,000 cells: its own error is below
-// 1e-8 m) with few simulations.
+// resolves only with points every few millimetres. With T interpolated by a cubic in ln |D|, the
+// refined overall stability reaches 1e-4 m (the tolerance it promises) of the exact integral (a
+// midpoint sum of 2,000,000 cells: its own error is below 1e-8 m) with few simulations.
 TEST(Refinement, AnEscapeLawOverallStabilityConvergesInFewSimulations) {
   Tolerances t;  // 1 mm margins, 1e-4 m overall stability
   Refined r = refine_from(grid(-0.5, 0.5, 0.05), t, escape_law);
@@ -171,8 +170,9 @@ TEST(Refinement, AnEscapeLawOverallStabilityConvergesInFewSimulations) {
   for (int i = 0; i < kCells; ++i) exact += escape_law(-0.5 + (i + 0.5) / kCells).stability_index / kCells;
   EXPECT_NEAR(a.overall_m, exact, t.os_m);
   EXPECT_LE(a.error_estimate_m, t.os_m);
-  // 31 here (margins about 3 per direction, the rest for the area); the trapezoid in D needed 67.
-  EXPECT_LE(added, 2u * 16u);
+  // 21 here (margins about 3 per direction, the rest for the area); T linear in ln |D| needed 31,
+  // the trapezoid in D 67.
+  EXPECT_LE(added, 2u * 12u);
   RecordProperty("added_simulations", static_cast<int>(added));
 }
 

@@ -1,11 +1,11 @@
 // The refinement rule on real physics: replayed on recorded S(D) profiles of
 // gait2354 (tests/data/gait2354_refinement_profiles.csv: the thesis protocol's
 // base and k900 levels of both muscle models, every millimetre of |D| <= 0.14 m
-// plus the grid and the refinement's own points; how it was made is in
-// docs/performance.md, "Refinement of the displacement axis"), the refined overall
-// stability lies within the tolerance it promises of the profile's integral, and
-// both margins of both directions are bracketed to 1 mm. Also the profile itself:
-// its answers, its integral and its reader's errors.
+// plus the grid and the points a refinement asked for when it was recorded; how
+// it was made is in docs/performance.md, "Refinement of the displacement axis"),
+// the refined overall stability lies within the tolerance it promises of the
+// profile's integral, and both margins of both directions are bracketed to 1 mm.
+// Also the profile itself: its answers, its integral and its reader's errors.
 #include "core/refine/recorded_profile.h"
 
 #include <gtest/gtest.h>
@@ -65,9 +65,10 @@ TEST(RecordedProfile, Gait2354RefinedOverallStabilityIsWithinItsToleranceOfThePr
     added += r.added;
     RecordProperty(config + "_added", static_cast<int>(r.added));
   }
-  // What the rule costs on these four (docs/performance.md: 215 when recorded); a rule that asks
-  // for much more is a regression to look at.
-  EXPECT_LE(added, 240u);
+  // What the rule costs on these four (docs/performance.md: 181; 215 with T linear in D or ln |D|,
+  // which recorded the refinement points of the profile); a rule that asks for more is a
+  // regression to look at.
+  EXPECT_LE(added, 200u);
 }
 
 RecordedTask task(double d, double time_s, bool fell, double wall_s = 1.0) {
