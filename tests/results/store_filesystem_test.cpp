@@ -93,7 +93,9 @@ TEST(StoreFileSystem, AFullDiskFailsAtCreationAndLeavesNothingBehind) {
 }
 
 TEST(StoreFileSystem, ExtendingOntoAFullDiskKeepsTheCommittedStore) {
-  std::optional<std::string> dir = small_file_system("full-disk-extend", "3m");
+  // Room for the small store and its first commit's reservation (a megabyte of allocator slack
+  // plus its chunks' pages), not for the rebuilt wider one once the filler is in.
+  std::optional<std::string> dir = small_file_system("full-disk-extend", "4m");
   if (!dir) GTEST_SKIP() << "needs root to mount a small tmpfs";
   StudyDefinition small = test::make_study();
   std::string path = *dir + "/study.h5";
@@ -103,7 +105,7 @@ TEST(StoreFileSystem, ExtendingOntoAFullDiskKeepsTheCommittedStore) {
   wider.displacements_m = {-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3};
   wider.max_samples = 6;
   std::string filler = *dir + "/filler";
-  test::write_text(filler, std::string(2'500'000, 'f'));  // leaves too little room for the rebuilt store
+  test::write_text(filler, std::string(3'500'000, 'f'));  // leaves too little room for the rebuilt store
   std::string message = error_of([&] { Store::extend(path, test::make_study(wider)); });
   EXPECT_NE(message.find("cannot extend the store"), std::string::npos) << message;
   EXPECT_EQ(files_in(*dir), 2u) << "a temporary file was left behind";
