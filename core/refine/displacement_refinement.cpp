@@ -171,8 +171,11 @@ void run_pieces(const std::vector<Sample>& s, std::size_t first, std::size_t las
   }
   std::vector<double> m = monotone_slopes(x, t), miss(n);
   for (std::size_t k = 0; k < n; ++k) {
+    // The interpolant through the other samples at x[k] rests on their nearest two on each side
+    // alone (a node's slope depends on its neighbours, an end's on the end three), so the run's
+    // misses cost O(n), not O(n^2), on a study of many displacements.
     std::vector<double> xr, tr;
-    for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t j = k < 2 ? 0 : k - 2; j < std::min(n, k + 3); ++j)
       if (j != k) {
         xr.push_back(x[j]);
         tr.push_back(t[j]);
