@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/multibody/joint_transform.h"
+#include "core/optimize/coordinate_newton.h"
 #include "core/optimize/static_optimization.h"
 
 namespace stancesweep::optimize {
@@ -36,24 +37,11 @@ std::vector<double> place_feet(const model::Model& m, std::vector<double> q, con
       const SimTK::Mat33 e = ~target * poses[foot].R().asMat33();
       return Eigen::Vector3d(e(2, 1) - e(1, 2), e(0, 2) - e(2, 0), e(1, 0) - e(0, 1)) / 2.0;
     };
-    Eigen::Vector3d e = error(q);
-    for (int iteration = 0; iteration < 30 && e.cwiseAbs().maxCoeff() > 1e-15; ++iteration) {
-      Eigen::Matrix3d J;
-      for (int k = 0; k < 3; ++k) {
-        const double h = 1e-7;
-        std::vector<double> plus = q, minus = q;
-        plus[unknown[k]] += h;
-        minus[unknown[k]] -= h;
-        J.col(k) = (error(plus) - error(minus)) / (2 * h);
-      }
-      const Eigen::Vector3d step = J.fullPivLu().solve(-e);
-      for (int k = 0; k < 3; ++k) q[unknown[k]] += step[k];
-      e = error(q);
-    }
-    if (!(e.cwiseAbs().maxCoeff() <= 1e-12))
+    const double off = solve_coordinates(q, unknown, 3, error);
+    if (!(off <= 1e-12))
       throw std::runtime_error(fmt::format("{}, {} and {} cannot turn the foot back to its specified orientation (off by {:.3g} rad)",
                                            m.coordinates[unknown[0]].name, m.coordinates[unknown[1]].name,
-                                           m.coordinates[unknown[2]].name, e.cwiseAbs().maxCoeff()));
+                                           m.coordinates[unknown[2]].name, off));
   }
   return q;
 }

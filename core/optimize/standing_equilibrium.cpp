@@ -9,6 +9,7 @@
 
 #include "core/common/input_error.h"
 #include "core/multibody/joint_transform.h"
+#include "core/optimize/coordinate_newton.h"
 
 namespace stancesweep::optimize {
 
@@ -208,23 +209,10 @@ std::vector<double> lean_at_ankles(const simulate::StanceModel& model, const std
       return Eigen::Vector2d(up_G[0], n == 2 ? up_G[2] : 0.0);
     };
     out[leg.lean] += lean_rad;  // first guess: the ankle turns with the body
-    Eigen::Vector2d e = tipped(out);
-    for (int iteration = 0; iteration < 30 && e.cwiseAbs().maxCoeff() > 1e-15; ++iteration) {
-      Eigen::Matrix2d J = Eigen::Matrix2d::Identity();
-      for (int k = 0; k < n; ++k) {
-        const double h = 1e-7;
-        std::vector<double> plus = out, minus = out;
-        plus[unknown[k]] += h;
-        minus[unknown[k]] -= h;
-        J.col(k) = (tipped(plus) - tipped(minus)) / (2 * h);
-      }
-      const Eigen::Vector2d step = J.fullPivLu().solve(-e);
-      for (int k = 0; k < n; ++k) out[unknown[k]] += step[k];
-      e = tipped(out);
-    }
-    if (!(e.cwiseAbs().maxCoeff() <= 1e-12))
+    const double tilt = solve_coordinates(out, unknown, n, tipped);
+    if (!(tilt <= 1e-12))
       throw std::runtime_error(fmt::format("leaning {:.4g} rad at {}: its foot cannot be kept flat (tipped by {:.3g})",
-                                           lean_rad, m.coordinates[leg.lean].name, e.cwiseAbs().maxCoeff()));
+                                           lean_rad, m.coordinates[leg.lean].name, tilt));
   }
   // Keep the feet where they were: the body turns about the ankles, not the pelvis.
   const std::vector<Transform> after = multibody::body_poses(m, out);
