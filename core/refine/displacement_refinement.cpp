@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/refine/gauss_legendre.h"
 #include "core/simulate/stability.h"
 
 namespace stancesweep::refine {
@@ -123,18 +124,11 @@ double interpolate(std::span<const double> x, std::span<const double> t, double 
 // between the samples a and b (slopes m0, m1 in x), by 4 panels of 5-point Gauss-Legendre in x
 // with the Jacobian d|D|/dx: the integrand is smooth in x, the rule's error far below any tolerance.
 double integral_of_cubic(const Sample& a, const Sample& b, double m0, double m1, bool logarithmic) {
-  static constexpr double kNodes[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
-  static constexpr double kWeights[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891, 0.2369268850561891};
-  constexpr int kPanels = 4;
-  const double x0 = position(a, logarithmic), x1 = position(b, logarithmic), panel = (x1 - x0) / kPanels;
-  double sum = 0.0;
-  for (int p = 0; p < kPanels; ++p)
-    for (int k = 0; k < 5; ++k) {
-      double x = x0 + panel * (p + 0.5 * (1.0 + kNodes[k]));
-      double jacobian = logarithmic ? std::exp(x) : 1.0;
-      sum += kWeights[k] * jacobian * simulate::stability_index(hermite(x0, x1, a.time_to_fall_s, b.time_to_fall_s, m0, m1, x));
-    }
-  return std::abs(0.5 * panel * sum);
+  const double x0 = position(a, logarithmic), x1 = position(b, logarithmic);
+  return std::abs(gauss_legendre(x0, x1, 4, [&](double x) {
+    double jacobian = logarithmic ? std::exp(x) : 1.0;
+    return jacobian * simulate::stability_index(hermite(x0, x1, a.time_to_fall_s, b.time_to_fall_s, m0, m1, x));
+  }));
 }
 
 // What the estimate takes of the leave-one-out miss (below), calibrated on the recorded gait2354
@@ -300,18 +294,27 @@ Outcome outcome_of(const Sample& s) {
 // Dividing the whole number of micrometres gives the double nearest the decimal (0.05, not 0.049999999999999996).
 double on_lattice(double displacement_m) { return std::round(displacement_m / kLattice_m) / (1.0 / kLattice_m); }
 
-Assessment assess(std::span<const Sample> samples) {
+namespace {
+
+// The assessment of sorted, non-empty samples whose intervals' pieces are `pieces`.
+Assessment assessment_of(const std::vector<Sample>& s, const std::vector<Piece>& pieces) {
   Assessment a;
-  if (samples.empty()) return a;
-  std::vector<Sample> s = sorted(samples);
   a.forward = margins_of(direction(s, true));
   a.backward = margins_of(direction(s, false));
   a.overall_m = a.error_estimate_m = 0.0;
-  for (const Piece& p : pieces_of(s)) {
+  for (const Piece& p : pieces) {
     a.overall_m += p.integral_m;
     a.error_estimate_m += p.error_m;
   }
   return a;
+}
+
+}  // namespace
+
+Assessment assess(std::span<const Sample> samples) {
+  if (samples.empty()) return {};
+  std::vector<Sample> s = sorted(samples);
+  return assessment_of(s, pieces_of(s));
 }
 
 bool converged(const Assessment& a, const Tolerances& t) {
@@ -323,7 +326,8 @@ bool converged(const Assessment& a, const Tolerances& t) {
 std::vector<double> next_displacements(std::span<const Sample> samples, std::span<const double> tried, const Tolerances& t) {
   if (samples.empty()) return {};
   std::vector<Sample> s = sorted(samples);
-  Assessment a = assess(s);
+  const std::vector<Piece> pieces = pieces_of(s);
+  const Assessment a = assessment_of(s, pieces);
   auto known = [&](double d) {
     return std::any_of(tried.begin(), tried.end(), [&](double x) { return std::abs(x - d) < kSameDisplacement_m; });
   };
@@ -351,7 +355,6 @@ std::vector<double> next_displacements(std::span<const Sample> samples, std::spa
     // The largest errors first (ties from the left) until what is left is within the tolerance;
     // an interval a margin's points already split this round is not split again.
     std::vector<std::pair<double, std::size_t>> errors;
-    std::vector<Piece> pieces = pieces_of(s);
     for (std::size_t i = 0; i < pieces.size(); ++i) errors.emplace_back(pieces[i].error_m, i);
     std::stable_sort(errors.begin(), errors.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     double left = a.error_estimate_m;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/refine/gauss_legendre.h"
 #include "core/simulate/stability.h"
 
 namespace stancesweep::refine {
@@ -16,16 +17,8 @@ constexpr double kSameDisplacement_m = 1e-9;
 // The integral of S over [a, b] with T linear in D between two falls after the move, by 4 panels
 // of 5-point Gauss-Legendre: S(T) is smooth there, the rule's error far below 1e-12 m.
 double integral_between_falls(const Sample& a, const Sample& b) {
-  static constexpr double kNodes[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
-  static constexpr double kWeights[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891, 0.2369268850561891};
-  constexpr int kPanels = 4;
-  double sum = 0.0;
-  for (int p = 0; p < kPanels; ++p)
-    for (int k = 0; k < 5; ++k) {
-      double f = (p + 0.5 * (1.0 + kNodes[k])) / kPanels;
-      sum += kWeights[k] * simulate::stability_index(a.time_to_fall_s + f * (b.time_to_fall_s - a.time_to_fall_s));
-    }
-  return 0.5 * (b.displacement_m - a.displacement_m) / kPanels * sum;
+  return (b.displacement_m - a.displacement_m) *
+         gauss_legendre(0.0, 1.0, 4, [&](double f) { return simulate::stability_index(a.time_to_fall_s + f * (b.time_to_fall_s - a.time_to_fall_s)); });
 }
 
 // The fields of one CSV line, with RFC 4180 quoting ("a ""b"", c" is one field).
@@ -110,7 +103,7 @@ std::map<std::string, RecordedProfile> read_recorded_profiles(std::istream& csv,
   std::vector<std::size_t> at(kNeeded.size());
   std::ptrdiff_t status = -1;
   std::string header;
-  std::size_t line_number = 0;
+  std::size_t header_fields = 0, line_number = 0;
   auto fail = [&](const std::string& what) {
     throw std::invalid_argument(source + ":" + std::to_string(line_number) + ": " + what);
   };
@@ -121,6 +114,7 @@ std::map<std::string, RecordedProfile> read_recorded_profiles(std::istream& csv,
     if (header.empty() || line == header) {
       if (!header.empty()) continue;
       header = line;
+      header_fields = fields.size();
       for (std::size_t k = 0; k < kNeeded.size(); ++k) {
         auto it = std::find(fields.begin(), fields.end(), kNeeded[k]);
         if (it == fields.end()) fail("no column " + kNeeded[k] + " in the header (expected the columns of `stancesweep query --table tasks --format csv`)");
@@ -130,7 +124,7 @@ std::map<std::string, RecordedProfile> read_recorded_profiles(std::istream& csv,
       status = it == fields.end() ? -1 : it - fields.begin();
       continue;
     }
-    if (fields.size() != csv_fields(header).size()) fail("expected " + std::to_string(csv_fields(header).size()) + " fields, found " + std::to_string(fields.size()));
+    if (fields.size() != header_fields) fail("expected " + std::to_string(header_fields) + " fields, found " + std::to_string(fields.size()));
     if (status >= 0 && fields[static_cast<std::size_t>(status)] != "done") continue;
     auto number = [&](std::size_t k) {
       const std::string& text = fields[at[k]];
