@@ -51,7 +51,6 @@ int main(int argc, char** argv) try {
   Tolerances t;
   std::vector<double> grid = grid_of("-0.5:0.5:0.05");
   std::map<std::string, RecordedProfile> profiles;
-  std::string joined;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
